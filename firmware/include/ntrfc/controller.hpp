@@ -1,0 +1,180 @@
+// The NTRFC controller step: one pass of the control tick, in the firmware's own types.
+//
+//   inputs     xdot_C (master), F_S (F/T sensor), theta_A, thetadot_A (joints), validity
+//   check      any invalid or non-finite input -> hold (no new motion this tick)
+//   FMA + sum  F_M = wrench_to_control_frame(F_S); xdot_F = K_F deadband(F_M); xdot_M = xdot_C - xdot_F
+//   rate       thetadot_C = J_M^-1 xdot_M                           (kinematics policy)
+//   integrate  theta_C += thetadot_C dt, clamped to the joint position limits
+//   servo      effort = kP (theta_C - theta_A) + kD (thetadot_C - thetadot_A)
+//
+// Boards that drive position-mode amplifiers send theta_C; boards where the firmware closes
+// the joint loop send the effort. Both are computed every tick.
+//
+// Static memory only: the controller is a value type with fixed-size members. No exceptions,
+// no RTTI, no heap, bounded loops (sizes are compile-time constants).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "ntrfc/joint_servo.hpp"
+#include "ntrfc/ntrfc_law.hpp"
+#include "ntrfc/types.hpp"
+
+namespace ntrfc {
+
+/// Why configure() refused a parameter set.
+enum class ConfigStatus : std::uint8_t {
+  kOk = 0,
+  kBadPeriod,        ///< dt_s not finite and > 0
+  kBadLaw,           ///< K_F > 0 or deadband < 0 on some axis, or non-finite
+  kBadServoGains,    ///< kP or kD negative or non-finite
+  kBadJointLimits,   ///< theta_min > theta_max on some joint, or NaN
+};
+
+/// What the last step did.
+enum class StepStatus : std::uint8_t {
+  kRunning = 0,       ///< normal step
+  kNotConfigured,     ///< step() before a successful configure() and reset()
+  kHoldInvalidInput,  ///< an input was flagged invalid or was NaN/Inf: theta_C held
+  kHoldSolveFailed,   ///< resolved rate failed or produced a non-finite rate: theta_C held
+};
+
+template <class Scalar, int NCart, int NJoint>
+struct NtrfcParams {
+  Scalar dt_s = Scalar(0.001);  ///< control period
+  NtrfcLawParams<Scalar, NCart> law;
+  JointPdGains<Scalar, NJoint> servo;
+  Joints<Scalar, NJoint> theta_min = Joints<Scalar, NJoint>::Constant(-std::numeric_limits<Scalar>::max());
+  Joints<Scalar, NJoint> theta_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
+};
+
+template <class Scalar, int NCart, int NJoint>
+struct NtrfcInputs {
+  Cartesian<Scalar, NCart> xdot_C = Cartesian<Scalar, NCart>::Zero();  ///< operator rate in {M}
+  Cartesian<Scalar, NCart> F_S = Cartesian<Scalar, NCart>::Zero();     ///< wrench in {S}, on the arm
+  Joints<Scalar, NJoint> theta_A = Joints<Scalar, NJoint>::Zero();
+  Joints<Scalar, NJoint> thetadot_A = Joints<Scalar, NJoint>::Zero();
+  bool master_ok = false;
+  bool ft_ok = false;
+  bool joints_ok = false;
+};
+
+template <class Scalar, int NCart, int NJoint>
+struct NtrfcOutputs {
+  Joints<Scalar, NJoint> theta_C = Joints<Scalar, NJoint>::Zero();     ///< commanded joint position
+  Joints<Scalar, NJoint> thetadot_C = Joints<Scalar, NJoint>::Zero();  ///< commanded joint rate
+  Joints<Scalar, NJoint> effort = Joints<Scalar, NJoint>::Zero();      ///< PD servo output
+  Cartesian<Scalar, NCart> F_M = Cartesian<Scalar, NCart>::Zero();     ///< wrench in {M}
+  Cartesian<Scalar, NCart> xdot_F = Cartesian<Scalar, NCart>::Zero();  ///< FMA rate
+  Cartesian<Scalar, NCart> xdot_M = Cartesian<Scalar, NCart>::Zero();  ///< resolved-rate input
+  StepStatus status = StepStatus::kNotConfigured;
+};
+
+template <class Scalar, class Kinematics>
+class NtrfcController {
+ public:
+  static constexpr int kCart = Kinematics::kCart;
+  static constexpr int kJoints = Kinematics::kJoints;
+  using Params = NtrfcParams<Scalar, kCart, kJoints>;
+  using Inputs = NtrfcInputs<Scalar, kCart, kJoints>;
+  using Outputs = NtrfcOutputs<Scalar, kCart, kJoints>;
+  using JointVec = Joints<Scalar, kJoints>;
+  using CartVec = Cartesian<Scalar, kCart>;
+
+  explicit NtrfcController(const Kinematics& kinematics = Kinematics()) : kin_(kinematics) {}
+
+  /// Validates and stores the parameters. On refusal the previous parameters stay in force.
+  ConfigStatus configure(const Params& p) {
+    if (!is_finite(p.dt_s) || !(p.dt_s > Scalar(0))) return ConfigStatus::kBadPeriod;
+    if (!p.law.valid()) return ConfigStatus::kBadLaw;
+    if (!p.servo.valid()) return ConfigStatus::kBadServoGains;
+    for (int i = 0; i < kJoints; ++i) {
+      if (!(p.theta_min(i) <= p.theta_max(i))) return ConfigStatus::kBadJointLimits;
+    }
+    params_ = p;
+    configured_ = true;
+    return ConfigStatus::kOk;
+  }
+
+  /// Starts from rest at the measured joint position: theta_C = theta_A, so the first step
+  /// commands no jump (even outside the limits: integration then only allows motion back
+  /// towards the range). Returns false (and stays unarmed) if theta_A is not finite.
+  bool reset(const JointVec& theta_A) {
+    if (!configured_ || !all_finite(theta_A)) return false;
+    theta_C_ = theta_A;
+    armed_ = true;
+    return true;
+  }
+
+  /// One control tick. Bounded time, no allocation.
+  void step(const Inputs& in, Outputs& out) {
+    out.thetadot_C.setZero();
+    out.xdot_F.setZero();
+    out.xdot_M.setZero();
+    if (!configured_ || !armed_) {
+      out.theta_C = theta_C_;
+      out.effort.setZero();
+      out.status = StepStatus::kNotConfigured;
+      return;
+    }
+
+    const bool joints_valid = in.joints_ok && all_finite(in.theta_A) && all_finite(in.thetadot_A);
+    const bool inputs_valid = joints_valid && in.master_ok && in.ft_ok && all_finite(in.xdot_C) &&
+                              all_finite(in.F_S);
+    if (!inputs_valid) {
+      hold(in, joints_valid, out, StepStatus::kHoldInvalidInput);
+      return;
+    }
+
+    out.F_M = kin_.wrench_to_control_frame(in.theta_A, in.F_S);
+    const NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
+
+    JointVec thetadot;
+    if (!kin_.joint_rates(theta_C_, rates.xdot_M, thetadot) || !all_finite(thetadot)) {
+      hold(in, joints_valid, out, StepStatus::kHoldSolveFailed);
+      return;
+    }
+
+    // Integrate, then clamp to the limits (widened to include theta_C itself, so a command
+    // never jumps); the rate sent on is the one actually integrated.
+    const JointVec next = (theta_C_ + thetadot * params_.dt_s)
+                              .cwiseMax(params_.theta_min.cwiseMin(theta_C_))
+                              .cwiseMin(params_.theta_max.cwiseMax(theta_C_));
+    out.thetadot_C = (next - theta_C_) / params_.dt_s;
+    theta_C_ = next;
+
+    out.theta_C = theta_C_;
+    out.xdot_F = rates.xdot_F;
+    out.xdot_M = rates.xdot_M;
+    out.effort = joint_pd_effort(params_.servo, theta_C_, out.thetadot_C, in.theta_A, in.thetadot_A);
+    out.status = StepStatus::kRunning;
+  }
+
+  const Params& params() const { return params_; }
+  const JointVec& theta_C() const { return theta_C_; }
+  bool armed() const { return armed_; }
+
+ private:
+  /// No new motion: theta_C stays where it is and the servo holds it. With untrustworthy joint
+  /// readings the effort is zero rather than computed from them.
+  void hold(const Inputs& in, bool joints_valid, Outputs& out, StepStatus why) const {
+    out.theta_C = theta_C_;
+    out.F_M.setZero();
+    if (joints_valid) {
+      out.effort = joint_pd_effort(params_.servo, theta_C_, JointVec::Zero().eval(), in.theta_A,
+                                   in.thetadot_A);
+    } else {
+      out.effort.setZero();
+    }
+    out.status = why;
+  }
+
+  Kinematics kin_;
+  Params params_{};
+  JointVec theta_C_ = JointVec::Zero();
+  bool configured_ = false;
+  bool armed_ = false;
+};
+
+}  // namespace ntrfc

@@ -1,0 +1,42 @@
+// Basic types of the NTRFC firmware core.
+//
+// Conventions (see docs/conventions.md):
+//   - SI units inside: m, rad, N, N m, s. Joint coordinates are rad (revolute) or m (prismatic).
+//   - A vector that lives in a frame names it: xdot_C (twist commanded in {M}), F_M (wrench in {M}).
+//   - Every type is fixed-size: sizes are template parameters, no heap.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+
+namespace ntrfc {
+
+/// A fixed-size column vector of N scalars.
+template <class Scalar, int N>
+using Vec = Eigen::Matrix<Scalar, N, 1>;
+
+/// A Cartesian twist (v, omega) or wrench (f, m) with NCart components: 1 for the 1P device,
+/// 3 for translation only, 6 for the full twist/wrench. Units: m/s and rad/s; N and N m.
+template <class Scalar, int NCart>
+using Cartesian = Vec<Scalar, NCart>;
+
+/// A vector of NJoint joint quantities (positions, rates or efforts).
+template <class Scalar, int NJoint>
+using Joints = Vec<Scalar, NJoint>;
+
+/// True if x is neither NaN nor +-Inf. A scalar type of the core (e.g. a fixed-point type)
+/// provides its own overload.
+inline bool is_finite(float x) { return std::isfinite(x); }
+inline bool is_finite(double x) { return std::isfinite(x); }
+
+/// True if every element of v is finite.
+template <class Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (!is_finite(v(i))) return false;
+  }
+  return true;
+}
+
+}  // namespace ntrfc

@@ -1,0 +1,24 @@
+// Explicit instantiations of the firmware core for the scalars it ships with. Compiling this
+// file under the firmware's flags (-Wall -Wextra -Wconversion -Wshadow -Werror -fno-exceptions
+// -fno-rtti) is what proves the headers are warning-free for float and double.
+#include "ntrfc/controller.hpp"
+#include "ntrfc/deadband.hpp"
+#include "ntrfc/identity_kinematics.hpp"
+#include "ntrfc/joint_servo.hpp"
+#include "ntrfc/ntrfc_law.hpp"
+
+namespace ntrfc {
+
+// The 1P device: one Cartesian axis, one prismatic joint.
+template class NtrfcController<float, IdentityKinematics<float, 1>>;
+template class NtrfcController<double, IdentityKinematics<double, 1>>;
+// Six decoupled axes: the same law and tick at full Cartesian size.
+template class NtrfcController<float, IdentityKinematics<float, 6>>;
+template class NtrfcController<double, IdentityKinematics<double, 6>>;
+
+template NtrfcRates<float, 6> ntrfc_law(const NtrfcLawParams<float, 6>&, const Cartesian<float, 6>&,
+                                        const Cartesian<float, 6>&);
+template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,
+                                         const Cartesian<double, 6>&, const Cartesian<double, 6>&);
+
+}  // namespace ntrfc

@@ -1,0 +1,17 @@
+# The host simulation board: plant models behind the HAL, the scenario runner and the tuner.
+add_library(ntrfc_sim STATIC
+  src/plant_1p.cpp
+  src/stability_1p.cpp
+  src/metrics.cpp
+  src/scenario_1p.cpp
+  src/run_1p.cpp
+  src/tune_1p.cpp
+  src/report_io.cpp)
+target_include_directories(ntrfc_sim PUBLIC include)
+target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware Eigen3::Eigen
+                      PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
+
+add_executable(ntrfc-1p src/main_1p.cpp)
+target_link_libraries(ntrfc-1p PRIVATE ntrfc_sim)
+target_compile_options(ntrfc-1p PRIVATE -Wall -Wextra -Wshadow)

@@ -1,0 +1,387 @@
+// ntrfc-1p: the paper's 1-dof 1P device under NTRFC, on the host.
+//
+//   ntrfc-1p run SCENARIO [--json] [--csv FILE] [--section.field=value ...]
+//   ntrfc-1p tune SCENARIO [--kF-from=K] [--kF-to=K] [--count=N] [--refine=N]
+//                 [--weights=TS,PO,PW] [--duration=S] [--threads=N] [--csv FILE] [--json]
+//                 [--section.field=value ...]
+//   ntrfc-1p paper --scenarios DIR --out DIR [--json]
+//
+// Exit status: 0 done, 2 bad input (one line on stderr naming the file, the field and the
+// reason; no output file written), 1 an output could not be written.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ntrfc/sim/report_io.hpp"
+#include "ntrfc/sim/run_1p.hpp"
+#include "ntrfc/sim/scenario_1p.hpp"
+#include "ntrfc/sim/stability_1p.hpp"
+#include "ntrfc/sim/tune_1p.hpp"
+
+using namespace ntrfc::sim;
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitIo = 1;
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: ntrfc-1p run SCENARIO [--json] [--csv FILE] [--section.field=value ...]\n"
+               "       ntrfc-1p tune SCENARIO [--kF-from=K] [--kF-to=K] [--count=N] [--refine=N]\n"
+               "                     [--weights=TS,PO,PW] [--duration=S] [--threads=N] [--csv FILE] [--json]\n"
+               "       ntrfc-1p paper --scenarios DIR --out DIR [--json]\n");
+  return kExitBadInput;
+}
+
+struct Args {
+  std::string command, scenario, csv, out_dir, scenarios_dir;
+  bool json = false;
+  std::vector<std::string> overrides;
+  TuneOptions tune;
+  std::string error;
+};
+
+bool parse_number(const std::string& s, double& v) {
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && !s.empty() && std::isfinite(v);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) { a.error = "missing command"; return a; }
+  a.command = argv[1];
+  std::vector<std::string> rest(argv + 2, argv + argc);
+  for (size_t i = 0; i < rest.size(); ++i) {
+    std::string arg = rest[i];
+    auto value_of = [&](const std::string& name, std::string& out) {
+      if (arg == name) {
+        if (i + 1 >= rest.size()) { a.error = name + ": missing value"; return true; }
+        out = rest[++i];
+        return true;
+      }
+      if (arg.rfind(name + "=", 0) == 0) { out = arg.substr(name.size() + 1); return true; }
+      return false;
+    };
+    auto number_of = [&](const std::string& name, double& out) {
+      std::string v;
+      if (!value_of(name, v)) return false;
+      if (a.error.empty() && !parse_number(v, out)) a.error = name + ": not a finite number: " + v;
+      return true;
+    };
+    double num = 0;
+    std::string str;
+    if (arg == "--json") { a.json = true; continue; }
+    if (value_of("--csv", a.csv) || value_of("--out", a.out_dir) || value_of("--scenarios", a.scenarios_dir)) continue;
+    if (number_of("--kF-from", a.tune.kF_from) || number_of("--kF-to", a.tune.kF_to) ||
+        number_of("--duration", a.tune.duration_s)) continue;
+    if (number_of("--count", num)) { a.tune.count = static_cast<int>(num); continue; }
+    if (number_of("--refine", num)) { a.tune.refine = static_cast<int>(num); continue; }
+    if (number_of("--threads", num)) { a.tune.threads = static_cast<int>(num); continue; }
+    if (value_of("--weights", str)) {
+      double w[3];
+      std::stringstream ss(str);
+      std::string part;
+      int k = 0;
+      while (std::getline(ss, part, ',') && k < 3) {
+        if (!parse_number(part, w[k]) || w[k] < 0) { k = -1; break; }
+        ++k;
+      }
+      if (k != 3) a.error = "--weights: expected three non-negative numbers TS,PO,PW: " + str;
+      else { a.tune.w_ts = w[0]; a.tune.w_po = w[1]; a.tune.w_pw = w[2]; }
+      continue;
+    }
+    if (arg.rfind("--", 0) == 0 && arg.find('.') != std::string::npos) {
+      a.overrides.push_back(arg.substr(2));
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0 && a.scenario.empty()) { a.scenario = arg; continue; }
+    a.error = arg + ": unknown argument";
+    return a;
+  }
+  if (a.error.empty() && a.tune.count < 2) a.error = "--count: must be >= 2";
+  if (a.error.empty() && !(a.tune.kF_from < a.tune.kF_to && a.tune.kF_to < 0))
+    a.error = "--kF-from, --kF-to: need kF-from < kF-to < 0";
+  if (a.error.empty() && (a.tune.threads < 1 || a.tune.threads > 64)) a.error = "--threads: must be 1..64";
+  if (a.error.empty() && a.tune.refine < 0) a.error = "--refine: must be >= 0";
+  return a;
+}
+
+std::string trace_csv(const Trace1P& tr) {
+  std::string s = "t_s,xdot_C_mps,xdot_F_mps,xdot_M_mps,L_C_m,L_A_m,f_M_N,f_A_N,contact\n";
+  char b[256];
+  for (size_t i = 0; i < tr.t_s.size(); ++i) {
+    std::snprintf(b, sizeof b, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", tr.t_s[i], tr.xdot_C[i],
+                  tr.xdot_F[i], tr.xdot_M[i], tr.L_C[i], tr.L_A[i], tr.f_M[i], tr.f_A[i], tr.contact[i]);
+    s += b;
+  }
+  return s;
+}
+
+std::string summary_json(const Scenario1P& s, const Summary1P& r) {
+  std::ostringstream o;
+  o << "{\"scenario\": \"" << s.source << "\", \"scalar\": \""
+    << (s.scalar == ScalarKind::kFloat ? "float" : "double") << "\", \"k_F\": " << json_number(s.k_F)
+    << ", \"contacted\": " << (r.contacted ? "true" : "false")
+    << ", \"t_contact_s\": " << json_number(r.contacted ? r.t_contact_s : NAN)
+    << ", \"f_Mss_N\": " << json_number(r.contacted ? r.f_Mss_N : NAN)
+    << ", \"f_Mss_theory_N\": " << json_number(r.f_Mss_theory_N)
+    << ", \"x_ss_m\": " << json_number(r.contacted ? r.x_ss_m : NAN)
+    << ", \"x_ss_theory_m\": " << json_number(r.x_ss_theory_m)
+    << ", \"L_A_final_m\": " << json_number(r.L_A_final_m)
+    << ", \"ts_s\": " << json_number(r.metrics.settled ? r.metrics.ts_s : NAN)
+    << ", \"overshoot_pct\": " << json_number(r.contacted ? r.metrics.overshoot_pct : NAN)
+    << ", \"wiggle_pct\": " << json_number(r.contacted ? r.metrics.wiggle_pct : NAN)
+    << ", \"settled\": " << (r.metrics.settled ? "true" : "false")
+    << ", \"stable\": " << (r.stable ? "true" : "false")
+    << ", \"separations\": " << r.separations
+    << ", \"max_pull_N\": " << json_number(r.max_pull_N)
+    << ", \"held_ticks\": " << r.held_ticks << "}";
+  return o.str();
+}
+
+void print_summary(const Scenario1P& s, const Summary1P& r) {
+  std::printf("scenario          %s (%s core)\n", s.source.c_str(), s.scalar == ScalarKind::kFloat ? "float" : "double");
+  std::printf("k_F               %.6g m/(N s)\n", s.k_F);
+  if (!r.contacted) {
+    std::printf("contact           none in %.3g s (final L_A %.6g m)\n", s.duration_s, r.L_A_final_m);
+    return;
+  }
+  std::printf("contact at        %.3f s\n", r.t_contact_s);
+  std::printf("f_Mss             %.6g N   (Eq. 8: %.6g N)\n", r.f_Mss_N, r.f_Mss_theory_N);
+  std::printf("x_ss              %.6g m   (Eq. 8: %.6g m)\n", r.x_ss_m, r.x_ss_theory_m);
+  std::printf("L_A final         %.6g m\n", r.L_A_final_m);
+  if (r.metrics.settled) std::printf("TS (+-2%%)         %.3f s after contact\n", r.metrics.ts_s);
+  else std::printf("TS (+-2%%)         not settled within the run\n");
+  std::printf("overshoot         %.2f %%\n", r.metrics.overshoot_pct);
+  std::printf("wiggle            %.2f %%\n", r.metrics.wiggle_pct);
+  std::printf("stable            %s; separations %d; max pull %.3g N\n", r.stable ? "yes" : "NO",
+              r.separations, r.max_pull_N);
+}
+
+std::string tune_csv(const TuneResult& t) {
+  std::string s =
+      "k_F,ts_s,overshoot_pct,wiggle_pct,settled,objective,f_Mss_N,stable,routh_stable,max_pole_re,"
+      "linear_ts_s,linear_overshoot_pct,linear_wiggle_pct\n";
+  char b[512];
+  for (const auto& p : t.points) {
+    std::snprintf(b, sizeof b, "%.9g,%s,%.6g,%.6g,%d,%s,%.9g,%d,%d,%.6g,%s,%.6g,%.6g\n", p.k_F,
+                  json_number(p.run.metrics.settled ? p.run.metrics.ts_s : NAN).c_str(),
+                  p.run.metrics.overshoot_pct, p.run.metrics.wiggle_pct, p.run.metrics.settled ? 1 : 0,
+                  json_number(p.objective).c_str(), p.run.f_Mss_N, p.run.stable ? 1 : 0,
+                  p.routh == RouthViolation::kNone ? 1 : 0, p.max_pole_re,
+                  json_number(p.linear.settled ? p.linear.ts_s : NAN).c_str(), p.linear.overshoot_pct,
+                  p.linear.wiggle_pct);
+    s += b;
+  }
+  return s;
+}
+
+ScenarioLoad load_or_report(const std::string& path, const std::vector<std::string>& overrides) {
+  ScenarioLoad l = load_scenario_1p(path, overrides);
+  if (!l.ok) std::fprintf(stderr, "%s\n", l.error.c_str());
+  return l;
+}
+
+int cmd_run(const Args& a) {
+  const ScenarioLoad l = load_or_report(a.scenario, a.overrides);
+  if (!l.ok) return kExitBadInput;
+  Trace1P tr;
+  const Summary1P r = run_1p(l.scenario, a.csv.empty() ? nullptr : &tr);
+  if (!a.csv.empty()) {
+    const std::string err = write_file_atomic(a.csv, trace_csv(tr));
+    if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
+  }
+  if (a.json) std::printf("%s\n", summary_json(l.scenario, r).c_str());
+  else print_summary(l.scenario, r);
+  return 0;
+}
+
+void print_tune(const Scenario1P& s, const TuneResult& t) {
+  std::printf("scenario          %s: k_E = %g N/m, c_E = %g N s/m\n", s.source.c_str(), s.plant.k_E, s.plant.c_E);
+  std::printf("Routh-Hurwitz     stable for k_F in %s\n", format_intervals(t.stable_set).c_str());
+  std::printf("cross-check       %d of %zu sweep points where Eq. 9 and the roots of Eq. 6 disagree\n",
+              t.routh_root_disagreements, t.points.size());
+  if (t.best < 0) { std::printf("optimum           none settled\n"); return; }
+  const TunePoint& b = t.points[static_cast<size_t>(t.best)];
+  std::printf("optimum k_F       %.5g m/(N s): TS %.3f s, overshoot %.2f %%, wiggle %.2f %%, f = %.2f\n", b.k_F,
+              b.run.metrics.ts_s, b.run.metrics.overshoot_pct, b.run.metrics.wiggle_pct, b.objective);
+}
+
+int cmd_tune(const Args& a) {
+  const ScenarioLoad l = load_or_report(a.scenario, a.overrides);
+  if (!l.ok) return kExitBadInput;
+  const TuneResult t = tune_1p(l.scenario, a.tune);
+  if (!a.csv.empty()) {
+    const std::string err = write_file_atomic(a.csv, tune_csv(t));
+    if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
+  }
+  if (a.json) {
+    std::ostringstream o;
+    o << "{\"scenario\": \"" << l.scenario.source << "\", \"stable_set\": \"" << format_intervals(t.stable_set)
+      << "\", \"routh_root_disagreements\": " << t.routh_root_disagreements << ", \"points\": " << t.points.size();
+    if (t.best >= 0) {
+      const TunePoint& b = t.points[static_cast<size_t>(t.best)];
+      o << ", \"best_k_F\": " << json_number(b.k_F) << ", \"best_ts_s\": " << json_number(b.run.metrics.ts_s)
+        << ", \"best_overshoot_pct\": " << json_number(b.run.metrics.overshoot_pct)
+        << ", \"best_wiggle_pct\": " << json_number(b.run.metrics.wiggle_pct)
+        << ", \"best_objective\": " << json_number(b.objective);
+    }
+    o << "}";
+    std::printf("%s\n", o.str().c_str());
+  } else {
+    print_tune(l.scenario, t);
+  }
+  return 0;
+}
+
+// ---- paper: the Sec. 3 reproduction ---------------------------------------------------------
+
+struct Row {
+  std::string quantity, paper, measured, note;
+};
+
+std::string f3(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+/// The most negative k_F of the sweep such that every swept k_F between it and 0 settles with
+/// overshoot below 1%: the "useful" range (k_F*, 0). The paper does not define its useful range;
+/// this is ours (docs/metrics.md).
+double useful_kF_limit(const TuneResult& t) {
+  double limit = 0;
+  for (size_t i = t.points.size(); i-- > 0;) {  // from the k_F closest to 0 downwards
+    const TunePoint& p = t.points[i];
+    if (!p.run.metrics.settled || p.run.metrics.overshoot_pct >= 1.0) break;
+    limit = p.k_F;
+  }
+  return limit;
+}
+
+int cmd_paper(const Args& a) {
+  const std::string soft_path = a.scenarios_dir + "/1p_paper.toml";
+  const std::string stiff_path = a.scenarios_dir + "/1p_stiff.toml";
+  const ScenarioLoad soft = load_or_report(soft_path, a.overrides);
+  if (!soft.ok) return kExitBadInput;
+  const ScenarioLoad stiff = load_or_report(stiff_path, a.overrides);
+  if (!stiff.ok) return kExitBadInput;
+
+  // Figs. 6: the example run, and the same for the stiff environment.
+  Trace1P tr_soft, tr_stiff;
+  const Summary1P r_soft = run_1p(soft.scenario, &tr_soft);
+  const Summary1P r_stiff = run_1p(stiff.scenario, &tr_stiff);
+
+  // Figs. 5: the sweeps (20 s runs, so that the slowest k_F of the sweep settles).
+  TuneOptions topt = a.tune;
+  if (topt.duration_s <= 0) topt.duration_s = 20;
+  const TuneResult t_soft = tune_1p(soft.scenario, topt);
+  const TuneResult t_stiff = tune_1p(stiff.scenario, topt);
+
+  // Free motion: what kP = 500, kD = 75 give for a step of L_C (Eq. 3 and the firmware loop).
+  const Scenario1P& s = soft.scenario;
+  const double dt = s.dt_s(), step = 0.01, t_free = 3.0;
+  const int n_free = static_cast<int>(std::lround(t_free / dt));
+  const std::vector<double> y_lin = free_motion_step_linear(s.linear(), step, dt, n_free);
+  const std::vector<double> y_fw = free_motion_step_firmware(s, step, t_free);
+  MetricOptions fm;
+  fm.final_window_s = 0.01;
+  const ResponseMetrics m_lin = response_metrics(y_lin, dt, 0, fm);
+  const ResponseMetrics m_fw = response_metrics(y_fw, dt, 0, fm);
+
+  // Write every output before printing, so a failed write leaves no partial report.
+  std::string free_csv = "t_s,L_A_linear_m,L_A_firmware_m\n";
+  for (int i = 0; i < n_free && static_cast<size_t>(i) < y_fw.size(); ++i) {
+    char b[128];
+    std::snprintf(b, sizeof b, "%.6f,%.9g,%.9g\n", i * dt, y_lin[static_cast<size_t>(i)], y_fw[static_cast<size_t>(i)]);
+    free_csv += b;
+  }
+  const std::pair<std::string, std::string> files[] = {
+      {"fig6_soft.csv", trace_csv(tr_soft)}, {"fig6_stiff.csv", trace_csv(tr_stiff)},
+      {"fig5_soft.csv", tune_csv(t_soft)},   {"fig5_stiff.csv", tune_csv(t_stiff)},
+      {"free_motion.csv", free_csv},
+  };
+  for (const auto& [name, content] : files) {
+    const std::string err = write_file_atomic(a.out_dir + "/" + name, content);
+    if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
+  }
+
+  const TunePoint* bs = t_soft.best >= 0 ? &t_soft.points[static_cast<size_t>(t_soft.best)] : nullptr;
+  const TunePoint* bh = t_stiff.best >= 0 ? &t_stiff.points[static_cast<size_t>(t_stiff.best)] : nullptr;
+  const double u_soft = useful_kF_limit(t_soft), u_stiff = useful_kF_limit(t_stiff);
+  auto ts = [](const ResponseMetrics& m) { return m.settled ? f3("%.2f s", m.ts_s) : std::string("not settled"); };
+  auto pct = [](double v) { return f3("%.1f%%", v); };
+
+  std::vector<Row> rows = {
+      {"free motion, step of L_C: overshoot / TS", "6% / 0.25 s (spec)",
+       pct(m_lin.overshoot_pct) + " / " + ts(m_lin), "Eq. 3 with kP = 500, kD = 75 (continuous)"},
+      {"", "", pct(m_fw.overshoot_pct) + " / " + ts(m_fw), "firmware PD at 1 kHz"},
+      {"f_Mss at k_F = -0.0225", "-4.44 N", f3("%.4f N", r_soft.f_Mss_N), "Eq. 8: " + f3("%.4f N", r_soft.f_Mss_theory_N)},
+      {"x_ss at k_F = -0.0225", "0.00444 m", f3("%.6f m", r_soft.x_ss_m), "Eq. 8: " + f3("%.6f m", r_soft.x_ss_theory_m)},
+      {"k_E = 1000: TS / PO / PW at k_F = -0.0225", "0.82 s / 0% / 0%",
+       ts(r_soft.metrics) + " / " + pct(r_soft.metrics.overshoot_pct) + " / " + pct(r_soft.metrics.wiggle_pct),
+       "the paper's optimum, run here"},
+      {"k_E = 1000: optimum k_F (75 TS + PO + 3 PW)", "-0.0225", bs ? f3("%.4f", bs->k_F) : "none",
+       bs ? "TS " + ts(bs->run.metrics) + ", PO " + pct(bs->run.metrics.overshoot_pct) + ", PW " +
+                pct(bs->run.metrics.wiggle_pct) + ", f = " + f3("%.1f", bs->objective)
+          : ""},
+      {"k_E = 10000: TS / PO / PW at k_F = -0.0041", "2.30 s / 0% / 24.1%",
+       ts(r_stiff.metrics) + " / " + pct(r_stiff.metrics.overshoot_pct) + " / " + pct(r_stiff.metrics.wiggle_pct),
+       "the paper's optimum, run here"},
+      {"k_E = 10000: optimum k_F", "-0.0041", bh ? f3("%.4f", bh->k_F) : "none",
+       bh ? "TS " + ts(bh->run.metrics) + ", PO " + pct(bh->run.metrics.overshoot_pct) + ", PW " +
+                pct(bh->run.metrics.wiggle_pct) + ", f = " + f3("%.1f", bh->objective)
+          : ""},
+      {"stable k_F (Routh-Hurwitz, Eq. 9)", "k_F < 0", format_intervals(t_soft.stable_set),
+       "k_E = 1000; k_E = 10000: " + format_intervals(t_stiff.stable_set)},
+      {"Eq. 9 vs roots of Eq. 6", "-", f3("%.0f disagreements", t_soft.routh_root_disagreements + t_stiff.routh_root_disagreements),
+       f3("over %.0f sweep points", static_cast<double>(t_soft.points.size() + t_stiff.points.size()))},
+      {"useful k_F range, soft / stiff", "7.3x", u_stiff < 0 ? f3("%.1fx", u_soft / u_stiff) : "-",
+       "ours: widest (k_F*, 0) with PO < 1%: k_F* = " + f3("%.4f", u_soft) + " / " + f3("%.4f", u_stiff)},
+      {"optimum k_F ratio, soft / stiff", "5.5x", bs && bh ? f3("%.1fx", bs->k_F / bh->k_F) : "-", ""},
+  };
+
+  if (a.json) {
+    std::ostringstream o;
+    o << "{\"rows\": [";
+    for (size_t i = 0; i < rows.size(); ++i) {
+      o << (i ? ", " : "") << "{\"quantity\": \"" << rows[i].quantity << "\", \"paper\": \"" << rows[i].paper
+        << "\", \"measured\": \"" << rows[i].measured << "\", \"note\": \"" << rows[i].note << "\"}";
+    }
+    o << "], \"soft\": " << summary_json(soft.scenario, r_soft) << ", \"stiff\": " << summary_json(stiff.scenario, r_stiff)
+      << "}";
+    std::printf("%s\n", o.str().c_str());
+    return 0;
+  }
+  std::printf("NTRFC 1P device, paper Sec. 3 vs measured (outputs in %s/)\n\n", a.out_dir.c_str());
+  std::printf("%-46s %-22s %-26s %s\n", "quantity", "paper", "measured", "note");
+  std::printf("%-46s %-22s %-26s %s\n", std::string(46, '-').c_str(), std::string(22, '-').c_str(),
+              std::string(26, '-').c_str(), "----");
+  for (const Row& r : rows)
+    std::printf("%-46s %-22s %-26s %s\n", r.quantity.c_str(), r.paper.c_str(), r.measured.c_str(), r.note.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  if (!a.error.empty()) {
+    std::fprintf(stderr, "ntrfc-1p: %s\n", a.error.c_str());
+    return usage();
+  }
+  if (a.command == "run" || a.command == "tune") {
+    if (a.scenario.empty()) return usage();
+    return a.command == "run" ? cmd_run(a) : cmd_tune(a);
+  }
+  if (a.command == "paper") {
+    if (a.scenarios_dir.empty() || a.out_dir.empty()) return usage();
+    return cmd_paper(a);
+  }
+  return usage();
+}

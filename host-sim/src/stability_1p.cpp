@@ -1,0 +1,157 @@
+#include "ntrfc/sim/stability_1p.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace ntrfc::sim {
+
+CharPoly3 contact_char_poly(const Linear1PParams& p, double k_F) {
+  return CharPoly3{
+      p.m,
+      p.c_A + p.c_E + p.kD - p.kD * p.c_E * k_F,
+      p.k_E + p.kP - (p.kD * p.k_E + p.kP * p.c_E) * k_F,
+      -p.kP * p.k_E * k_F,
+  };
+}
+
+std::array<std::complex<double>, 3> roots(const CharPoly3& c) {
+  Eigen::Matrix3d companion = Eigen::Matrix3d::Zero();
+  companion(0, 0) = -c.a2 / c.a3;
+  companion(0, 1) = -c.a1 / c.a3;
+  companion(0, 2) = -c.a0 / c.a3;
+  companion(1, 0) = 1.0;
+  companion(2, 1) = 1.0;
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(companion, false);
+  const auto ev = es.eigenvalues();
+  return {ev(0), ev(1), ev(2)};
+}
+
+RouthConditions routh_conditions(const Linear1PParams& p) {
+  RouthConditions r{};
+  const double kdce = p.kD * p.c_E;
+  r.a2_kF_upper = kdce > 0 ? (p.kD + p.c_E + p.c_A) / kdce : std::numeric_limits<double>::infinity();
+  // a2 a1 - a3 a0 expanded in k_F (Eq. 9).
+  const double s = p.kD + p.c_E + p.c_A;
+  const double w = p.kP * p.c_E + p.kD * p.k_E;
+  r.qa = kdce * w;
+  r.qb = p.m * p.kP * p.k_E - s * w - kdce * (p.kP + p.k_E);
+  r.qc = s * (p.kP + p.k_E);
+  return r;
+}
+
+RouthViolation routh_check(const Linear1PParams& p, double k_F) {
+  const CharPoly3 c = contact_char_poly(p, k_F);
+  if (!(c.a0 > 0)) return RouthViolation::kA0;
+  if (!(c.a2 > 0)) return RouthViolation::kA2;
+  if (!(c.a2 * c.a1 - c.a3 * c.a0 > 0)) return RouthViolation::kQuadratic;
+  return RouthViolation::kNone;
+}
+
+std::vector<Interval> stable_kF_set(const Linear1PParams& p) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const RouthConditions r = routh_conditions(p);
+  // a0 > 0 and a2 > 0: k_F < min(0, a2_kF_upper) = 0 since a2_kF_upper > 0.
+  const double hi = std::fmin(0.0, r.a2_kF_upper);
+  // Quadratic > 0 on (-inf, 0): remove the interval between its real roots, if any.
+  std::vector<Interval> out;
+  if (r.qa > 0) {
+    const double disc = r.qb * r.qb - 4 * r.qa * r.qc;
+    if (disc <= 0) return {{-inf, hi}};
+    const double sq = std::sqrt(disc);
+    // Numerically stable pair of roots.
+    const double q = -0.5 * (r.qb + std::copysign(sq, r.qb));
+    double d = q / r.qa, e = r.qc / q;
+    if (d > e) std::swap(d, e);
+    if (d >= hi) return {{-inf, hi}};
+    out.push_back({-inf, d});
+    if (e < hi) out.push_back({e, hi});
+    return out;
+  }
+  // qa == 0 (kD c_E = 0): linear condition qb k_F + qc > 0.
+  if (r.qb == 0) return r.qc > 0 ? std::vector<Interval>{{-inf, hi}} : std::vector<Interval>{};
+  const double root = -r.qc / r.qb;
+  if (r.qb > 0) {  // k_F > root
+    if (root >= hi) return {};
+    return {{root, hi}};
+  }
+  return {{-inf, std::fmin(root, hi)}};  // k_F < root
+}
+
+std::string format_intervals(const std::vector<Interval>& set) {
+  if (set.empty()) return "none";
+  std::string s;
+  char buf[96];
+  for (size_t i = 0; i < set.size(); ++i) {
+    const auto& iv = set[i];
+    if (std::isinf(iv.lo)) {
+      std::snprintf(buf, sizeof buf, "(-inf, %.6g)", iv.hi);
+    } else {
+      std::snprintf(buf, sizeof buf, "(%.6g, %.6g)", iv.lo, iv.hi);
+    }
+    if (i) s += " U ";
+    s += buf;
+  }
+  return s;
+}
+
+Eigen::Matrix3d linear_contact_matrix(const Linear1PParams& p, double k_F) {
+  // State z = (e_C, x, x') with e_C = L_C - L_0 and x = L_A - L_0, mass attached:
+  //   e_C' = xdot_C - k_F f_M = xdot_C + k_F (k_E x + c_E x')
+  //   m x'' = kP (e_C - x) + kD (e_C' - x') - (c_A + c_E) x' - k_E x
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  A(0, 1) = k_F * p.k_E;
+  A(0, 2) = k_F * p.c_E;
+  A(1, 2) = 1.0;
+  A(2, 0) = p.kP / p.m;
+  A(2, 1) = (-p.kP - p.k_E + p.kD * k_F * p.k_E) / p.m;
+  A(2, 2) = (p.kD * k_F * p.c_E - p.kD - p.c_A - p.c_E) / p.m;
+  return A;
+}
+
+std::vector<double> linear_contact_step(const Linear1PParams& p, double k_F, double rate,
+                                        double dt_s, int n) {
+  const Eigen::Matrix3d A = linear_contact_matrix(p, k_F);
+  Eigen::Vector3d B(1.0, 0.0, p.kD / p.m);  // the input xdot_C enters e_C' and, through kD, x''
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  M.topLeftCorner<3, 3>() = A;
+  M.topRightCorner<3, 1>() = B;
+  const Eigen::Matrix4d E = (M * dt_s).exp();
+  const Eigen::Matrix3d phi = E.topLeftCorner<3, 3>();
+  const Eigen::Vector3d gamma = E.topRightCorner<3, 1>();
+  std::vector<double> f(static_cast<size_t>(n));
+  Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    f[static_cast<size_t>(i)] = -(p.k_E * z(1) + p.c_E * z(2));
+    z = phi * z + gamma * rate;
+  }
+  return f;
+}
+
+}  // namespace ntrfc::sim
+
+namespace ntrfc::sim {
+
+std::vector<double> free_motion_step_linear(const Linear1PParams& p, double step_m, double dt_s, int n) {
+  // m g'' + (c_A + kD) g' + kP g = step; the output is L_A = (kP g + kD g') / 1 per unit of g's input.
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  M(0, 1) = 1.0;
+  M(1, 0) = -p.kP / p.m;
+  M(1, 1) = -(p.c_A + p.kD) / p.m;
+  M(1, 2) = 1.0 / p.m;
+  const Eigen::Matrix3d E = (M * dt_s).exp();
+  const Eigen::Matrix2d phi = E.topLeftCorner<2, 2>();
+  const Eigen::Vector2d gamma = E.topRightCorner<2, 1>();
+  std::vector<double> y(static_cast<size_t>(n));
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) {
+    y[static_cast<size_t>(i)] = p.kP * g(0) + p.kD * g(1);
+    g = phi * g + gamma * step_m;
+  }
+  return y;
+}
+
+}  // namespace ntrfc::sim
