@@ -1,1 +1,36 @@
+# Unit and scenario tests (GoogleTest under ctest), mirroring the source tree.
+include(GoogleTest)
 
+function(ntrfc_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ntrfc_sim GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE -Wall -Wextra -Wshadow)
+  target_compile_definitions(${name} PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ntrfc_test(test_firmware
+  firmware/test_deadband.cpp
+  firmware/test_ntrfc_law.cpp
+  firmware/test_joint_servo.cpp
+  firmware/test_controller.cpp)
+
+ntrfc_test(test_hal hal/test_control_tick.cpp)
+
+ntrfc_test(test_host_sim
+  host-sim/test_plant_1p.cpp
+  host-sim/test_metrics.cpp
+  host-sim/test_stability_1p.cpp
+  host-sim/test_scenario_1p.cpp
+  host-sim/test_closed_loop_1p.cpp)
+
+# The control step allocates nothing after initialisation: counted through malloc hooks, which
+# the sanitizers' own allocators would hide, so only in the plain build.
+if(NOT NTRFC_SANITIZE)
+  ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp)
+endif()
+
+# The command line: bad input gets one line, exit status 2 and no output file.
+add_test(NAME cli_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
+                 ${PROJECT_SOURCE_DIR}/host-sim/scenarios)

@@ -370,10 +370,11 @@ int cmd_paper(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") return usage();
   const Args a = parse(argc, argv);
   if (!a.error.empty()) {
-    std::fprintf(stderr, "ntrfc-1p: %s\n", a.error.c_str());
-    return usage();
+    std::fprintf(stderr, "ntrfc-1p: %s (ntrfc-1p --help for usage)\n", a.error.c_str());
+    return kExitBadInput;
   }
   if (a.command == "run" || a.command == "tune") {
     if (a.scenario.empty()) return usage();

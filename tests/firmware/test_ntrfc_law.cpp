@@ -1,0 +1,77 @@
+#include "ntrfc/ntrfc_law.hpp"
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+template <class T>
+class NtrfcLaw : public ::testing::Test {};
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(NtrfcLaw, Scalars);
+
+TYPED_TEST(NtrfcLaw, FreeMotionPassesTheOperatorRate) {
+  using S = TypeParam;
+  ntrfc::NtrfcLawParams<S, 6> p;
+  p.K_F.setConstant(S(-0.01));
+  ntrfc::Cartesian<S, 6> xdot_C;
+  xdot_C << S(0.1), S(-0.2), S(0.3), S(0.01), S(0.02), S(-0.03);
+  const auto r = ntrfc::ntrfc_law<S, 6>(p, xdot_C, ntrfc::Cartesian<S, 6>::Zero());
+  EXPECT_TRUE(r.xdot_F.isZero());
+  EXPECT_TRUE(r.xdot_M.isApprox(xdot_C));
+}
+
+TYPED_TEST(NtrfcLaw, SummingJunctionPerAxis) {
+  // xdot_M = xdot_C - K_F F_M, each axis with its own gain (a copy-paste between axes fails).
+  using S = TypeParam;
+  ntrfc::NtrfcLawParams<S, 6> p;
+  p.K_F << S(-1), S(-2), S(-3), S(-4), S(-5), S(-6);
+  ntrfc::Cartesian<S, 6> F_M, xdot_C;
+  F_M << S(1), S(10), S(100), S(-1), S(-10), S(-100);
+  xdot_C.setConstant(S(1));
+  const auto r = ntrfc::ntrfc_law<S, 6>(p, xdot_C, F_M);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(r.xdot_F(i), p.K_F(i) * F_M(i), S(1e-4));
+    EXPECT_NEAR(r.xdot_M(i), S(1) - p.K_F(i) * F_M(i), S(1e-4));
+  }
+}
+
+TYPED_TEST(NtrfcLaw, EquilibriumIsRateOverGain) {
+  // At F_M = xdot_C / K_F the resolved-rate input vanishes (paper Eq. 7): the steady state.
+  using S = TypeParam;
+  ntrfc::NtrfcLawParams<S, 1> p;
+  p.K_F(0) = S(-0.0225);
+  ntrfc::Cartesian<S, 1> xdot_C, F_M;
+  xdot_C(0) = S(0.1);
+  F_M(0) = xdot_C(0) / p.K_F(0);
+  EXPECT_NEAR(F_M(0), S(-4.4444444), S(1e-5));
+  EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_M(0)), S(0), S(1e-6));
+}
+
+TYPED_TEST(NtrfcLaw, DeadbandMasksSmallWrenches) {
+  using S = TypeParam;
+  ntrfc::NtrfcLawParams<S, 1> p;
+  p.K_F(0) = S(-0.1);
+  p.deadband_M(0) = S(2);
+  ntrfc::Cartesian<S, 1> xdot_C = ntrfc::Cartesian<S, 1>::Zero(), F_M;
+  F_M(0) = S(-1.5);
+  EXPECT_EQ((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_F(0)), S(0));
+  F_M(0) = S(-5);
+  EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_F(0)), S(0.3), S(1e-6));
+}
+
+TYPED_TEST(NtrfcLaw, ParameterValidation) {
+  using S = TypeParam;
+  ntrfc::NtrfcLawParams<S, 2> p;
+  EXPECT_TRUE(p.valid());  // K_F = 0: FMA off, allowed
+  p.K_F << S(-0.1), S(0.1);
+  EXPECT_FALSE(p.valid());
+  p.K_F << S(-0.1), S(-0.1);
+  p.deadband_M << S(0), S(-1);
+  EXPECT_FALSE(p.valid());
+  p.deadband_M << S(0), std::numeric_limits<S>::quiet_NaN();
+  EXPECT_FALSE(p.valid());
+}
+
+}  // namespace
