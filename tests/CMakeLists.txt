@@ -6,7 +6,7 @@ function(ntrfc_test name)
   target_link_libraries(${name} PRIVATE ntrfc_sim GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wshadow)
   target_compile_definitions(${name} PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
 ntrfc_test(test_firmware

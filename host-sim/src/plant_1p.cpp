@@ -101,21 +101,34 @@ Plant1P::State Plant1P::rk4_step(const State& z, double f_A, double h) const {
 
 void Plant1P::advance(double f_A_N, double dt_s) {
   // Whole integration steps, the last one shortened so the plant lands exactly on dt_s.
-  double left = dt_s;
   const double eps = 1e-9 * step_s_;
-  while (left > eps) {
-    const double h = left < step_s_ + eps ? left : step_s_;
-    const double h_used = std::fabs(h - step_s_) <= eps ? step_s_ : h;
-    if (p_.integrator == Integrator::kExact) {
-      advance_exact(f_A_N, h_used);
-    } else {
-      z_ = rk4_step(z_, f_A_N, h_used);
-      const bool now = contact_condition(z_);
-      if (contact_ && !now) ++separations_;
-      contact_ = now;
-      if (contact_ && p_.contact == ContactModel::kAttached) attached_ = true;
+  long whole = static_cast<long>((dt_s + eps) / step_s_);
+  double rest = dt_s - static_cast<double>(whole) * step_s_;
+  if (rest < eps) rest = 0.0;
+  if (p_.integrator == Integrator::kExact) {
+    // Fast path: the precomputed one-step transition of the current regime; a step that ends
+    // in the other regime is redone with the event located (advance_exact).
+    const double u[2] = {f_A_N / p_.m, (f_A_N + p_.k_E * p_.L_0) / p_.m};
+    for (long i = 0; i < whole; ++i) {
+      const int r = contact_ ? 1 : 0;
+      const State end = phi_[r] * z_ + gamma_[r] * u[r];
+      if (contact_condition(end) == contact_) {
+        z_ = end;
+      } else {
+        advance_exact(f_A_N, step_s_);
+      }
     }
-    left -= h_used;
+    if (rest > 0.0) advance_exact(f_A_N, rest);
+    return;
+  }
+  for (long i = 0; i <= whole; ++i) {
+    const double h = i < whole ? step_s_ : rest;
+    if (h <= 0.0) continue;
+    z_ = rk4_step(z_, f_A_N, h);
+    const bool now = contact_condition(z_);
+    if (contact_ && !now) ++separations_;
+    contact_ = now;
+    if (contact_ && p_.contact == ContactModel::kAttached) attached_ = true;
   }
 }
 

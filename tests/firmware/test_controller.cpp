@@ -21,6 +21,13 @@ class Controller : public ::testing::Test {
     p.servo.kD(0) = T(75);
     return p;
   }
+  /// A controller configured with `p` and armed at theta_A = theta0.
+  static C1 armed(T theta0 = T(0), const typename C1::Params& p = params_1p()) {
+    C1 c;
+    EXPECT_EQ(c.configure(p), ntrfc::ConfigStatus::kOk);
+    EXPECT_TRUE(c.reset(ntrfc::Joints<T, 1>::Constant(theta0)));
+    return c;
+  }
   static typename C1::Inputs inputs(T xdot_C, T F_S, T theta_A, T thetadot_A = T(0)) {
     typename C1::Inputs in;
     in.xdot_C(0) = xdot_C;
@@ -64,9 +71,7 @@ TYPED_TEST(Controller, ConfigureNamesWhatIsWrong) {
 
 TYPED_TEST(Controller, StartsWithoutAJump) {
   using S = TypeParam;
-  typename TestFixture::C1 c;
-  ASSERT_EQ(c.configure(TestFixture::params_1p()), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Constant(S(0.037))));
+  auto c = TestFixture::armed(S(0.037));
   typename TestFixture::C1::Outputs out;
   c.step(TestFixture::inputs(0, 0, S(0.037)), out);
   EXPECT_EQ(out.status, ntrfc::StepStatus::kRunning);
@@ -76,9 +81,7 @@ TYPED_TEST(Controller, StartsWithoutAJump) {
 
 TYPED_TEST(Controller, FreeMotionIntegratesTheRate) {
   using S = TypeParam;
-  typename TestFixture::C1 c;
-  ASSERT_EQ(c.configure(TestFixture::params_1p()), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Zero()));
+  auto c = TestFixture::armed();
   typename TestFixture::C1::Outputs out;
   for (int k = 0; k < 1000; ++k) c.step(TestFixture::inputs(S(0.1), 0, 0), out);
   EXPECT_NEAR(out.theta_C(0), S(0.1), S(1e-5));  // 1 s at 0.1 m/s
@@ -91,9 +94,7 @@ TYPED_TEST(Controller, FreeMotionIntegratesTheRate) {
 TYPED_TEST(Controller, ContactForceOpposesTheCommand) {
   // At F_S = xdot_C / K_F the commanded position stops moving: the NTRFC equilibrium.
   using S = TypeParam;
-  typename TestFixture::C1 c;
-  ASSERT_EQ(c.configure(TestFixture::params_1p()), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Zero()));
+  auto c = TestFixture::armed();
   typename TestFixture::C1::Outputs out;
   const S f_ss = S(0.1) / S(-0.0225);
   c.step(TestFixture::inputs(S(0.1), f_ss, 0), out);
@@ -104,9 +105,7 @@ TYPED_TEST(Controller, ContactForceOpposesTheCommand) {
 
 TYPED_TEST(Controller, NonFiniteInputHoldsPosition) {
   using S = TypeParam;
-  typename TestFixture::C1 c;
-  ASSERT_EQ(c.configure(TestFixture::params_1p()), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Zero()));
+  auto c = TestFixture::armed();
   typename TestFixture::C1::Outputs out;
   for (int k = 0; k < 100; ++k) c.step(TestFixture::inputs(S(0.1), 0, 0), out);
   const S held = out.theta_C(0);
@@ -129,9 +128,7 @@ TYPED_TEST(Controller, NonFiniteInputHoldsPosition) {
 
 TYPED_TEST(Controller, DeviceNotOkHolds) {
   using S = TypeParam;
-  typename TestFixture::C1 c;
-  ASSERT_EQ(c.configure(TestFixture::params_1p()), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Zero()));
+  auto c = TestFixture::armed();
   typename TestFixture::C1::Outputs out;
   auto in = TestFixture::inputs(S(0.1), 0, 0);
   in.master_ok = false;
@@ -147,12 +144,10 @@ TYPED_TEST(Controller, DeviceNotOkHolds) {
 
 TYPED_TEST(Controller, JointLimitsStopMotionWithoutAJump) {
   using S = TypeParam;
-  typename TestFixture::C1 c;
   auto p = TestFixture::params_1p();
   p.theta_min(0) = S(-0.05);
   p.theta_max(0) = S(0.05);
-  ASSERT_EQ(c.configure(p), ntrfc::ConfigStatus::kOk);
-  ASSERT_TRUE(c.reset(ntrfc::Joints<S, 1>::Zero()));
+  auto c = TestFixture::armed(S(0), p);
   typename TestFixture::C1::Outputs out;
   for (int k = 0; k < 1000; ++k) c.step(TestFixture::inputs(S(0.1), 0, 0), out);
   EXPECT_EQ(out.theta_C(0), S(0.05));

@@ -53,13 +53,19 @@ Controller::Params params() {
   return p;
 }
 
-TEST(ControlTick, StartArmsAtTheMeasuredPosition) {
+/// A configured controller, fake devices and the tick that joins them.
+struct Rig {
   Controller c;
-  ASSERT_EQ(c.configure(params()), ntrfc::ConfigStatus::kOk);
   FakeMaster m;
   FakeFt ft;
   FakeJoints j;
-  ntrfc::hal::ControlTick<Controller, S> tick(c, m, ft, j);
+  ntrfc::hal::ControlTick<Controller, S> tick{c, m, ft, j};
+  Rig() { EXPECT_EQ(c.configure(params()), ntrfc::ConfigStatus::kOk); }
+};
+
+TEST(ControlTick, StartArmsAtTheMeasuredPosition) {
+  Rig r;
+  auto& [c, m, ft, j, tick] = r;
   ASSERT_TRUE(tick.start());
   EXPECT_EQ(m.activations, 1);
   EXPECT_DOUBLE_EQ(c.theta_C()(0), 0.02);
@@ -72,25 +78,17 @@ TEST(ControlTick, StartArmsAtTheMeasuredPosition) {
 }
 
 TEST(ControlTick, StartFailsWhenADeviceDoesNotConfigure) {
-  Controller c;
-  ASSERT_EQ(c.configure(params()), ntrfc::ConfigStatus::kOk);
-  FakeMaster m;
+  Rig r;
+  auto& [c, m, ft, j, tick] = r;
   m.configure_ok = false;
-  FakeFt ft;
-  FakeJoints j;
-  ntrfc::hal::ControlTick<Controller, S> tick(c, m, ft, j);
   EXPECT_FALSE(tick.start());
   EXPECT_EQ(m.activations, 0);
   EXPECT_FALSE(c.armed());
 }
 
 TEST(ControlTick, ReadsStepsAndWrites) {
-  Controller c;
-  ASSERT_EQ(c.configure(params()), ntrfc::ConfigStatus::kOk);
-  FakeMaster m;
-  FakeFt ft;
-  FakeJoints j;
-  ntrfc::hal::ControlTick<Controller, S> tick(c, m, ft, j);
+  Rig r;
+  auto& [c, m, ft, j, tick] = r;
   ASSERT_TRUE(tick.start());
   m.rate = 0.1;
   ft.force = -2.0;  // K_F F = 0.04: xdot_M = 0.06
@@ -104,12 +102,8 @@ TEST(ControlTick, ReadsStepsAndWrites) {
 }
 
 TEST(ControlTick, StaleSensorHolds) {
-  Controller c;
-  ASSERT_EQ(c.configure(params()), ntrfc::ConfigStatus::kOk);
-  FakeMaster m;
-  FakeFt ft;
-  FakeJoints j;
-  ntrfc::hal::ControlTick<Controller, S> tick(c, m, ft, j);
+  Rig r;
+  auto& [c, m, ft, j, tick] = r;
   ASSERT_TRUE(tick.start());
   m.rate = 0.1;
   ft.status = DeviceStatus::kStale;

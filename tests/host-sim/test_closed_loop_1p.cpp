@@ -52,7 +52,14 @@ INSTANTIATE_TEST_SUITE_P(Sets, SteadyForce,
                                            SteadyCase{-0.01, 0.05, 2000, 5, 2.5},
                                            SteadyCase{-0.05, 0.2, 500, 0.5, 0.5},
                                            SteadyCase{-0.002, 0.03, 20000, 20, 4},
-                                           SteadyCase{-0.1, 0.15, 1000, 0, 1}));
+                                           SteadyCase{-0.1, 0.15, 1000, 0, 1}),
+                         [](const ::testing::TestParamInfo<SteadyCase>& i) {
+                           const SteadyCase& c = i.param;
+                           std::string n = "kF" + std::to_string(c.k_F) + "_rate" + std::to_string(c.rate) + "_kE" +
+                                           std::to_string(static_cast<int>(c.k_E)) + "_m" + std::to_string(c.m);
+                           for (char& ch : n) if (ch == '-' || ch == '.') ch = ch == '-' ? 'n' : 'p';
+                           return n;
+                         });
 
 TEST(ClosedLoop1P, PaperExampleSettlesWhereThePaperSays) {
   const Summary1P r = run_1p(paper());

@@ -20,7 +20,10 @@ Plant1PParams params(Integrator integ, ContactModel contact = ContactModel::kUni
 
 class PlantBothIntegrators : public ::testing::TestWithParam<Integrator> {};
 INSTANTIATE_TEST_SUITE_P(Integrators, PlantBothIntegrators,
-                         ::testing::Values(Integrator::kExact, Integrator::kRk4));
+                         ::testing::Values(Integrator::kExact, Integrator::kRk4),
+                         [](const ::testing::TestParamInfo<Integrator>& i) {
+                           return std::string(i.param == Integrator::kExact ? "exact" : "rk4");
+                         });
 
 TEST_P(PlantBothIntegrators, FreeMotionUnderConstantForceMatchesTheClosedForm) {
   // m L'' + c L' = F from rest: L'(t) = F/c (1 - e^{-ct/m}), L(t) = F/c (t - m/c (1 - e^{-ct/m})).

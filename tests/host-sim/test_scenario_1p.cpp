@@ -102,7 +102,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ramp_time = 1.0 ", "ramp_time = 1.0\nspeed = 3\n", "operator.speed: unknown field"},
         BadInput{"\\[run\\]", "[walls]\nn = 1\n[run]", "walls: unknown section"},
         BadInput{"duration = 5.0 ", "duration = = 5.0 ",
-                 "line 31: Error while parsing value: could not determine value type"}));
+                 "line 31: Error while parsing value: could not determine value type"}),
+    [](const ::testing::TestParamInfo<BadInput>& i) { return "case" + std::to_string(i.index); });
 
 TEST(Scenario1P, QuadraticConditionNamesTheStableRange) {
   // A heavy device: k_F = -0.1 lies in the band the quadratic of Eq. 9 excludes.

@@ -10,9 +10,9 @@
 namespace ntrfc::sim {
 
 struct TuneOptions {
-  double kF_from = -0.1;    ///< sweep start (most negative)
+  double kF_from = -0.2;    ///< sweep start (most negative)
   double kF_to = -0.001;    ///< sweep end (closest to zero); both < 0, log-spaced
-  int count = 200;
+  int count = 300;
   int refine = 40;          ///< extra points between the best grid point's neighbours
   double w_ts = 75, w_po = 1, w_pw = 3;  ///< Eq. 10 weights
   double duration_s = 0;    ///< run length; 0 keeps the scenario's

@@ -1,0 +1,172 @@
+"""Plots of the 1P reproduction (paper Figs. 5a, 5b, 6a, 6b, 6c) from the CSVs ntrfc-1p writes.
+
+Run by Debian's own interpreter:
+  /usr/bin/python3 -I tools/plot_1p.py OUT_DIR [--only fig5|fig6]   the paper's figures
+  /usr/bin/python3 -I tools/plot_1p.py --tune CSV PNG                one sweep of `ntrfc-1p tune`
+"""
+import csv
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def read(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    cols = {k: [] for k in rows[0]} if rows else {}
+    for r in rows:
+        for k, v in r.items():
+            cols[k].append(float(v) if v not in ("", "null") else float("nan"))
+    return cols
+
+
+def save(fig, out, name):
+    path = os.path.join(out, name)
+    fig.tight_layout()
+    fig.savefig(path + ".tmp.png", dpi=120)
+    os.replace(path + ".tmp.png", path)
+    plt.close(fig)
+    return path
+
+
+def fig5(out):
+    envs = [("fig5_soft.csv", "k_E = 1000 N/m, c_E = 1 N s/m", "tab:blue", -0.0225),
+            ("fig5_stiff.csv", "k_E = 10000 N/m, c_E = 10 N s/m", "tab:red", -0.0041)]
+    written = []
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for name, label, color, paper_opt in envs:
+        d = read(os.path.join(out, name))
+        k = [-x for x in d["k_F"]]
+        ax.plot(k, d["ts_s"], color=color, label=f"{label}: firmware closed loop")
+        ax.plot(k, d["linear_ts_s"], color=color, ls="--", lw=1, label=f"{label}: Eq. 6 step from rest")
+        ax.axvline(-paper_opt, color=color, ls=":", lw=1, label=f"paper optimum k_F = {paper_opt}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("-k_F (m/(N s))")
+    ax.set_ylabel("±2% settling time T_S of f_M (s)")
+    ax.set_title("Fig. 5a: contact-force settling time vs FMA gain (1P device)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    written.append(save(fig, out, "fig5a_ts_vs_kF.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for name, label, color, paper_opt in envs:
+        d = read(os.path.join(out, name))
+        k = [-x for x in d["k_F"]]
+        ax.plot(k, d["overshoot_pct"], color=color, label=f"{label}: % overshoot")
+        ax.plot(k, d["wiggle_pct"], color=color, ls="--", label=f"{label}: % wiggle")
+        ax.axvline(-paper_opt, color=color, ls=":", lw=1, label=f"paper optimum k_F = {paper_opt}")
+    ax.set_xscale("log")
+    ax.set_xlabel("-k_F (m/(N s))")
+    ax.set_ylabel("percent of the final force (%)")
+    ax.set_ylim(0, 150)
+    ax.set_title("Fig. 5b: overshoot and wiggle of f_M vs FMA gain (firmware closed loop)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    written.append(save(fig, out, "fig5b_po_pw_vs_kF.png"))
+    return written
+
+
+def fig6(out):
+    written = []
+    d = read(os.path.join(out, "fig6_soft.csv"))
+    t = d["t_s"]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(t, d["xdot_C_mps"], label="commanded rate ẋ_C")
+    ax.plot(t, d["xdot_F_mps"], label="FMA rate ẋ_F = k_F f_M")
+    ax.plot(t, d["xdot_M_mps"], label="resolved rate ẋ_M = ẋ_C − ẋ_F")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("rate (m/s)")
+    ax.set_title("Fig. 6a: NTRFC rates (k_F = -0.0225, k_E = 1000 N/m)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    written.append(save(fig, out, "fig6a_rates.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(t, d["L_A_m"], label="actual length L_A")
+    ax.plot(t, d["L_C_m"], ls="--", label="commanded length L_C")
+    ax.axhline(0.10, color="gray", ls=":", label="environment L_0 = 0.10 m")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("length (m)")
+    ax.set_title("Fig. 6b: actuator length L_A")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    written.append(save(fig, out, "fig6b_length.png"))
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(t, d["f_M_N"], label="contact force f_M, k_E = 1000 N/m, k_F = -0.0225")
+    ax.axhline(0.1 / -0.0225, color="tab:blue", ls=":", label="Eq. 8: ẋ_C/k_F = -4.44 N")
+    s = read(os.path.join(out, "fig6_stiff.csv"))
+    ax.plot(s["t_s"], s["f_M_N"], color="tab:red", alpha=0.8, label="contact force f_M, k_E = 10000 N/m, k_F = -0.0041")
+    ax.axhline(0.1 / -0.0041, color="tab:red", ls=":", label="Eq. 8: ẋ_C/k_F = -24.4 N")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("force (N)")
+    ax.set_title("Fig. 6c: contact force f_M (on the device; negative pushes back)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    written.append(save(fig, out, "fig6c_force.png"))
+
+    f = read(os.path.join(out, "free_motion.csv"))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.plot(f["t_s"], [1000 * x for x in f["L_A_linear_m"]], label="Eq. 3, continuous")
+    ax.plot(f["t_s"], [1000 * x for x in f["L_A_firmware_m"]], ls="--", label="firmware PD at 1 kHz")
+    ax.axhline(10 * 1.06, color="gray", ls=":", label="6% overshoot spec")
+    ax.axvline(0.25, color="gray", ls="-.", label="0.25 s settling spec")
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("L_A (mm)")
+    ax.set_title("Free motion: L_A for a 10 mm step of L_C, kP = 500, kD = 75")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    written.append(save(fig, out, "free_motion_step.png"))
+    return written
+
+
+def tune_plot(csv_path, png_path):
+    d = read(csv_path)
+    k = [-x for x in d["k_F"]]
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    a1.plot(k, d["ts_s"], label="T_S, firmware closed loop")
+    a1.plot(k, d["linear_ts_s"], ls="--", label="T_S, Eq. 6 step from rest")
+    a1.set_yscale("log")
+    a1.set_ylabel("±2% settling time (s)")
+    a1.set_title(f"k_F sweep: {os.path.basename(csv_path)}")
+    a1.grid(True, which="both", alpha=0.3)
+    a1.legend()
+    a2.plot(k, d["overshoot_pct"], label="% overshoot")
+    a2.plot(k, d["wiggle_pct"], ls="--", label="% wiggle")
+    a2.set_xscale("log")
+    a2.set_xlabel("-k_F (m/(N s))")
+    a2.set_ylabel("percent of the final force (%)")
+    a2.grid(True, which="both", alpha=0.3)
+    a2.legend()
+    fig.tight_layout()
+    fig.savefig(png_path + ".tmp.png", dpi=120)
+    os.replace(png_path + ".tmp.png", png_path)
+    print(f"wrote {png_path}")
+
+
+def main():
+    args = sys.argv[1:]
+    if len(args) == 3 and args[0] == "--tune":
+        tune_plot(args[1], args[2])
+        return 0
+    only = None
+    if len(args) == 3 and args[1] == "--only" and args[2] in ("fig5", "fig6"):
+        only = args[2]
+    elif len(args) != 1:
+        print("usage: plot_1p.py OUT_DIR [--only fig5|fig6] | plot_1p.py --tune CSV PNG", file=sys.stderr)
+        return 2
+    out = args[0]
+    written = (fig5(out) if only != "fig6" else []) + (fig6(out) if only != "fig5" else [])
+    for p in written:
+        print(f"wrote {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
