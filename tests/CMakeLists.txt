@@ -17,6 +17,12 @@ ntrfc_test(test_firmware
 
 ntrfc_test(test_hal hal/test_control_tick.cpp)
 
+# The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware).
+find_package(orocos_kdl REQUIRED)
+ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp)
+target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+
 ntrfc_test(test_host_sim
   host-sim/test_plant_1p.cpp
   host-sim/test_metrics.cpp

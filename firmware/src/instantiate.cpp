@@ -22,3 +22,32 @@ template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,
                                          const Cartesian<double, 6>&, const Cartesian<double, 6>&);
 
 }  // namespace ntrfc
+
+#include "ntrfc/resolved_rate.hpp"
+#include "ntrfc/robots.hpp"
+#include "ntrfc/serial_chain.hpp"
+
+namespace ntrfc {
+
+template Transform<float> forward_kinematics(const ChainModel<float, 6>&, const Joints<float, 6>&);
+template Transform<double> forward_kinematics(const ChainModel<double, 6>&, const Joints<double, 6>&);
+template Transform<float> forward_kinematics(const ChainModel<float, 7>&, const Joints<float, 7>&);
+template Transform<double> forward_kinematics(const ChainModel<double, 7>&, const Joints<double, 7>&);
+template Transform<float> jacobian_base(const ChainModel<float, 6>&, const Joints<float, 6>&,
+                                        const Transform<float>&, Jacobian<float, 6>&);
+template Transform<double> jacobian_base(const ChainModel<double, 6>&, const Joints<double, 6>&,
+                                         const Transform<double>&, Jacobian<double, 6>&);
+template Transform<float> jacobian_base(const ChainModel<float, 7>&, const Joints<float, 7>&,
+                                        const Transform<float>&, Jacobian<float, 7>&);
+template Transform<double> jacobian_base(const ChainModel<double, 7>&, const Joints<double, 7>&,
+                                         const Transform<double>&, Jacobian<double, 7>&);
+template ChainModel<float, 6> puma560<float>();
+template ChainModel<double, 6> puma560<double>();
+template ChainModel<float, 6> merlin_mr6500<float>();
+template ChainModel<double, 6> merlin_mr6500<double>();
+template class ResolvedRate<float, 6>;
+template class ResolvedRate<double, 6>;
+template class ResolvedRate<float, 7>;
+template class ResolvedRate<double, 7>;
+
+}  // namespace ntrfc
