@@ -14,7 +14,8 @@
 // needed, so that no joint exceeds its rate limit: the Cartesian direction is kept.
 //
 // Fixed work per call: one 6x6 Cholesky for the estimate, `kInverseIterations` triangular solve
-// pairs, one power-iteration step for sigma_max, then one LU or one more Cholesky.
+// pairs, one power-iteration step for sigma_max, then one LU or one more Cholesky. The first call
+// after reset() runs `kInitialIterations` instead, to converge from a cold start.
 #pragma once
 
 #include <cmath>
@@ -47,7 +48,8 @@ class ResolvedRate {
   static_assert(N >= 6, "resolved rate needs at least six joints for a six-dof twist");
 
  public:
-  static constexpr int kInverseIterations = 2;
+  static constexpr int kInverseIterations = 2;       ///< per call, warm-started
+  static constexpr int kInitialIterations = 12;      ///< on the first call after reset()
   using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
   using V6 = Vec<Scalar, 6>;
 
@@ -60,6 +62,7 @@ class ResolvedRate {
   void reset() {
     v_min_.setConstant(Scalar(1) / std::sqrt(Scalar(6)));
     v_max_ = v_min_;
+    warm_ = false;
   }
 
   /// thetadot for the twist xdot (same frame and reference point as J). `max_rate` per joint
@@ -104,7 +107,8 @@ class ResolvedRate {
     const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
     const Eigen::LLT<Mat6> llt(G + mu * Mat6::Identity());
     V6 v = v_min_;
-    for (int k = 0; k < kInverseIterations; ++k) {
+    const int iterations = warm_ ? kInverseIterations : kInitialIterations;
+    for (int k = 0; k < iterations; ++k) {
       V6 y = llt.solve(v);
       const Scalar n = y.norm();
       if (!(n > Scalar(0)) || !is_finite(n)) break;
@@ -112,9 +116,12 @@ class ResolvedRate {
     }
     const Scalar lmin = v.dot(G * v);  // Rayleigh quotient >= lambda_min(G)
     v_min_ = v;
-    V6 w = G * v_max_;
-    const Scalar wn = w.norm();
-    if (wn > Scalar(0) && is_finite(wn)) v_max_ = w / wn;
+    for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
+      const V6 w = G * v_max_;
+      const Scalar wn = w.norm();
+      if (wn > Scalar(0) && is_finite(wn)) v_max_ = w / wn;
+    }
+    warm_ = true;
     const Scalar lmax = v_max_.dot(G * v_max_);
     tel_.sigma_min = std::sqrt(lmin > Scalar(0) ? lmin : Scalar(0));
     tel_.sigma_max = std::sqrt(lmax > Scalar(0) ? lmax : Scalar(0));
@@ -125,6 +132,7 @@ class ResolvedRate {
   ResolvedRateParams<Scalar> p_;
   ResolvedRateTelemetry<Scalar> tel_;
   V6 v_min_, v_max_;
+  bool warm_ = false;
 };
 
 }  // namespace ntrfc
