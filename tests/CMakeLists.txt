@@ -14,7 +14,8 @@ ntrfc_test(test_firmware
   firmware/test_ntrfc_law.cpp
   firmware/test_joint_servo.cpp
   firmware/test_controller.cpp
-  firmware/test_resolved_rate.cpp)
+  firmware/test_resolved_rate.cpp
+  firmware/test_fma.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp)
 

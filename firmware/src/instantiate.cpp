@@ -3,6 +3,7 @@
 // -fno-rtti) is what proves the headers are warning-free for float and double.
 #include "ntrfc/controller.hpp"
 #include "ntrfc/deadband.hpp"
+#include "ntrfc/fma.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "ntrfc/joint_servo.hpp"
 #include "ntrfc/ntrfc_law.hpp"
@@ -16,6 +17,8 @@ template class NtrfcController<double, IdentityKinematics<double, 1>>;
 template class NtrfcController<float, IdentityKinematics<float, 6>>;
 template class NtrfcController<double, IdentityKinematics<double, 6>>;
 
+template class WrenchConditioner<float, 6>;
+template class WrenchConditioner<double, 6>;
 template NtrfcRates<float, 6> ntrfc_law(const NtrfcLawParams<float, 6>&, const Cartesian<float, 6>&,
                                         const Cartesian<float, 6>&);
 template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,

@@ -17,7 +17,7 @@ NtrfcParams<Scalar, 1, 1> controller_params(const Scenario1P& s) {
   NtrfcParams<Scalar, 1, 1> p;
   p.dt_s = static_cast<Scalar>(s.dt_s());
   p.law.K_F(0) = static_cast<Scalar>(s.k_F);
-  p.law.deadband_M(0) = static_cast<Scalar>(s.deadband_N);
+  p.fma.deadband_S(0) = static_cast<Scalar>(s.deadband_N);
   p.servo.kP(0) = static_cast<Scalar>(s.kP);
   p.servo.kD(0) = static_cast<Scalar>(s.kD);
   return p;

@@ -49,16 +49,18 @@ TYPED_TEST(NtrfcLaw, EquilibriumIsRateOverGain) {
   EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_M(0)), S(0), S(1e-6));
 }
 
-TYPED_TEST(NtrfcLaw, DeadbandMasksSmallWrenches) {
+TYPED_TEST(NtrfcLaw, OperatorRateScalingSetsTheForceAmplification) {
+  // F_Mss = s xdot_C / K_F: doubling s doubles the steady force, K_F unchanged.
   using S = TypeParam;
   ntrfc::NtrfcLawParams<S, 1> p;
-  p.K_F(0) = S(-0.1);
-  p.deadband_M(0) = S(2);
-  ntrfc::Cartesian<S, 1> xdot_C = ntrfc::Cartesian<S, 1>::Zero(), F_M;
-  F_M(0) = S(-1.5);
-  EXPECT_EQ((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_F(0)), S(0));
-  F_M(0) = S(-5);
-  EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_F(0)), S(0.3), S(1e-6));
+  p.K_F(0) = S(-0.02);
+  p.rate_scale(0) = S(2);
+  ntrfc::Cartesian<S, 1> xdot_C, F_M;
+  xdot_C(0) = S(0.1);
+  F_M(0) = S(2) * xdot_C(0) / p.K_F(0);
+  EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_M(0)), S(0), S(1e-6));
+  F_M(0) = S(0);
+  EXPECT_NEAR((ntrfc::ntrfc_law<S, 1>(p, xdot_C, F_M).xdot_M(0)), S(0.2), S(1e-6));
 }
 
 TYPED_TEST(NtrfcLaw, ParameterValidation) {
@@ -68,9 +70,9 @@ TYPED_TEST(NtrfcLaw, ParameterValidation) {
   p.K_F << S(-0.1), S(0.1);
   EXPECT_FALSE(p.valid());
   p.K_F << S(-0.1), S(-0.1);
-  p.deadband_M << S(0), S(-1);
+  p.rate_scale << S(1), S(-1);
   EXPECT_FALSE(p.valid());
-  p.deadband_M << S(0), std::numeric_limits<S>::quiet_NaN();
+  p.rate_scale << S(1), std::numeric_limits<S>::quiet_NaN();
   EXPECT_FALSE(p.valid());
 }
 

@@ -2,8 +2,10 @@
 //
 //   inputs     xdot_C (master), F_S (F/T sensor), theta_A, thetadot_A (joints), validity
 //   check      any invalid or non-finite input -> hold (no new motion this tick)
-//   FMA + sum  F_M = wrench_to_control_frame(F_S); xdot_F = K_F deadband(F_M); xdot_M = xdot_C - xdot_F
-//   rate       thetadot_C = J_M^-1 xdot_M                           (kinematics policy)
+//   kinematics update(theta_A): pose, Jacobian J_M                 (kinematics policy)
+//   FMA        F_S - payload -> bias, low-pass, deadband in {S} (fma.hpp) -> F_M in {M}
+//   sum        xdot_F = K_F F_M; xdot_M = s xdot_C - xdot_F        (ntrfc_law.hpp)
+//   rate       thetadot_C = J_M^-1 xdot_M, damped near singularities, rate-limited
 //   integrate  theta_C += thetadot_C dt, clamped to the joint position limits
 //   servo      effort = kP (theta_C - theta_A) + kD (thetadot_C - thetadot_A)
 //
@@ -17,6 +19,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "ntrfc/fma.hpp"
 #include "ntrfc/joint_servo.hpp"
 #include "ntrfc/ntrfc_law.hpp"
 #include "ntrfc/types.hpp"
@@ -27,7 +30,9 @@ namespace ntrfc {
 enum class ConfigStatus : std::uint8_t {
   kOk = 0,
   kBadPeriod,        ///< dt_s not finite and > 0
-  kBadLaw,           ///< K_F > 0 or deadband < 0 on some axis, or non-finite
+  kBadLaw,           ///< K_F > 0 or rate scale < 0 on some axis, or non-finite
+  kBadFma,           ///< deadband < 0, low-pass corner < 0, or non-finite
+  kBadKinematics,    ///< the kinematics policy refused its configuration
   kBadServoGains,    ///< kP or kD negative or non-finite
   kBadJointLimits,   ///< theta_min > theta_max on some joint, or NaN
 };
@@ -44,9 +49,11 @@ template <class Scalar, int NCart, int NJoint>
 struct NtrfcParams {
   Scalar dt_s = Scalar(0.001);  ///< control period
   NtrfcLawParams<Scalar, NCart> law;
+  FmaParams<Scalar, NCart> fma;
   JointPdGains<Scalar, NJoint> servo;
   Joints<Scalar, NJoint> theta_min = Joints<Scalar, NJoint>::Constant(-std::numeric_limits<Scalar>::max());
   Joints<Scalar, NJoint> theta_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
+  Joints<Scalar, NJoint> thetadot_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
 };
 
 template <class Scalar, int NCart, int NJoint>
@@ -68,6 +75,8 @@ struct NtrfcOutputs {
   Cartesian<Scalar, NCart> F_M = Cartesian<Scalar, NCart>::Zero();     ///< wrench in {M}
   Cartesian<Scalar, NCart> xdot_F = Cartesian<Scalar, NCart>::Zero();  ///< FMA rate
   Cartesian<Scalar, NCart> xdot_M = Cartesian<Scalar, NCart>::Zero();  ///< resolved-rate input
+  Scalar sigma_min = Scalar(0);  ///< smallest singular value of J_M (estimate), telemetry
+  Scalar condition = Scalar(0);  ///< its condition number, telemetry
   StepStatus status = StepStatus::kNotConfigured;
 };
 
@@ -88,10 +97,13 @@ class NtrfcController {
   ConfigStatus configure(const Params& p) {
     if (!is_finite(p.dt_s) || !(p.dt_s > Scalar(0))) return ConfigStatus::kBadPeriod;
     if (!p.law.valid()) return ConfigStatus::kBadLaw;
+    if (!p.fma.valid()) return ConfigStatus::kBadFma;
     if (!p.servo.valid()) return ConfigStatus::kBadServoGains;
     for (int i = 0; i < kJoints; ++i) {
-      if (!(p.theta_min(i) <= p.theta_max(i))) return ConfigStatus::kBadJointLimits;
+      if (!(p.theta_min(i) <= p.theta_max(i)) || !(p.thetadot_max(i) > Scalar(0)))
+        return ConfigStatus::kBadJointLimits;
     }
+    if (!fma_.configure(p.fma, p.dt_s)) return ConfigStatus::kBadFma;
     params_ = p;
     configured_ = true;
     return ConfigStatus::kOk;
@@ -103,6 +115,10 @@ class NtrfcController {
   bool reset(const JointVec& theta_A) {
     if (!configured_ || !all_finite(theta_A)) return false;
     theta_C_ = theta_A;
+    xdot_M_prev_.setZero();
+    accel_M_.setZero();
+    fma_.reset();
+    kin_.reset();
     armed_ = true;
     return true;
   }
@@ -127,14 +143,22 @@ class NtrfcController {
       return;
     }
 
-    out.F_M = kin_.wrench_to_control_frame(in.theta_A, in.F_S);
+    kin_.update(in.theta_A);
+    const CartVec F_S = fma_.step(kin_.compensate_payload(in.F_S, accel_M_));
+    out.F_M = kin_.wrench_to_control_frame(F_S);
     const NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
 
     JointVec thetadot;
-    if (!kin_.joint_rates(theta_C_, rates.xdot_M, thetadot) || !all_finite(thetadot)) {
+    const bool solved = kin_.joint_rates(rates.xdot_M, params_.thetadot_max, thetadot);
+    out.sigma_min = kin_.sigma_min();
+    out.condition = kin_.condition();
+    if (!solved || !all_finite(thetadot)) {
       hold(in, joints_valid, out, StepStatus::kHoldSolveFailed);
       return;
     }
+    // The commanded Cartesian acceleration, for the optional inertial compensation next tick.
+    accel_M_ = (rates.xdot_M - xdot_M_prev_) / params_.dt_s;
+    xdot_M_prev_ = rates.xdot_M;
 
     // Integrate, then clamp to the limits (widened to include theta_C itself, so a command
     // never jumps); the rate sent on is the one actually integrated.
@@ -154,6 +178,11 @@ class NtrfcController {
   const Params& params() const { return params_; }
   const JointVec& theta_C() const { return theta_C_; }
   bool armed() const { return armed_; }
+  /// Tare the F/T sensor at the current pose, averaging the next `ticks` readings.
+  void request_tare(std::uint16_t ticks) { fma_.request_tare(ticks); }
+  const WrenchConditioner<Scalar, kCart>& fma() const { return fma_; }
+  Kinematics& kinematics() { return kin_; }
+  const Kinematics& kinematics() const { return kin_; }
 
  private:
   /// No new motion: theta_C stays where it is and the servo holds it. With untrustworthy joint
@@ -171,8 +200,11 @@ class NtrfcController {
   }
 
   Kinematics kin_;
+  WrenchConditioner<Scalar, kCart> fma_;
   Params params_{};
   JointVec theta_C_ = JointVec::Zero();
+  CartVec xdot_M_prev_ = CartVec::Zero();
+  CartVec accel_M_ = CartVec::Zero();
   bool configured_ = false;
   bool armed_ = false;
 };

@@ -1,12 +1,19 @@
 // Kinematics of a device whose joints are its Cartesian axes (J = J^-1 = 1), such as the
-// paper's 1-dof 1P device: one prismatic joint along X, L_A the total displacement.
+// paper's 1-dof 1P device: one prismatic joint along X, L_A the total displacement; the sensor
+// frame {S} and the control frame {M} coincide and there is no payload.
 //
-// A kinematics policy, as used by NtrfcController, provides:
-//   kCart, kJoints                                 sizes
-//   bool joint_rates(theta_C, xdot_M, thetadot_C)  resolved rate thetadot_C = J_M^-1 xdot_M
-//   F_M = wrench_to_control_frame(theta_A, F_S)    sensor wrench {S} -> wrench in {M}
-// The 6-dof serial-chain policy (Jacobian, LU, damping near singularities) has the same shape.
+// A kinematics policy, as used by NtrfcController, provides (serial_chain_kinematics.hpp is the
+// 6-dof one):
+//   kCart, kJoints                                   sizes
+//   reset()                                          at enable
+//   update(theta_A)                                  pose and Jacobian, once per tick
+//   F = compensate_payload(F_S, accel_M)             minus the payload's wrench at this pose
+//   F_M = wrench_to_control_frame(F_S)               {S} -> {M}
+//   bool joint_rates(xdot_M, thetadot_max, thetadot) resolved rate, rate-limited
+//   sigma_min(), condition()                         telemetry
 #pragma once
+
+#include <limits>
 
 #include "ntrfc/types.hpp"
 
@@ -16,19 +23,27 @@ template <class Scalar, int N>
 struct IdentityKinematics {
   static constexpr int kCart = N;
   static constexpr int kJoints = N;
+  using CartVec = Cartesian<Scalar, N>;
+  using JointVec = Joints<Scalar, N>;
 
-  /// thetadot_C = J^-1 xdot_M with J = 1. Always succeeds.
-  bool joint_rates(const Joints<Scalar, N>& /*theta_C*/, const Cartesian<Scalar, N>& xdot_M,
-                   Joints<Scalar, N>& thetadot_C) const {
-    thetadot_C = xdot_M;
+  void reset() {}
+  void update(const JointVec& /*theta_A*/) {}
+  CartVec compensate_payload(const CartVec& F_S, const CartVec& /*accel_M*/) const { return F_S; }
+  CartVec wrench_to_control_frame(const CartVec& F_S) const { return F_S; }
+
+  /// thetadot = J^-1 xdot_M with J = 1, the whole vector scaled down to respect the rate limits.
+  bool joint_rates(const CartVec& xdot_M, const JointVec& thetadot_max, JointVec& thetadot) const {
+    Scalar scale = Scalar(1);
+    for (int i = 0; i < N; ++i) {
+      const Scalar a = xdot_M(i) < Scalar(0) ? -xdot_M(i) : xdot_M(i);
+      if (a * scale > thetadot_max(i)) scale = thetadot_max(i) / a;
+    }
+    thetadot = xdot_M * scale;
     return true;
   }
 
-  /// {S} and {M} coincide: F_M = F_S.
-  Cartesian<Scalar, N> wrench_to_control_frame(const Joints<Scalar, N>& /*theta_A*/,
-                                               const Cartesian<Scalar, N>& F_S) const {
-    return F_S;
-  }
+  Scalar sigma_min() const { return Scalar(1); }
+  Scalar condition() const { return Scalar(1); }
 };
 
 }  // namespace ntrfc
