@@ -21,7 +21,7 @@ ntrfc_test(test_hal hal/test_control_tick.cpp)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware).
 find_package(orocos_kdl REQUIRED)
-ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp)
+ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp firmware/test_controller_6dof.cpp)
 target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
 

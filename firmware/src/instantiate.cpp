@@ -29,6 +29,7 @@ template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,
 #include "ntrfc/resolved_rate.hpp"
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain.hpp"
+#include "ntrfc/serial_chain_kinematics.hpp"
 
 namespace ntrfc {
 
@@ -48,6 +49,11 @@ template ChainModel<float, 6> puma560<float>();
 template ChainModel<double, 6> puma560<double>();
 template ChainModel<float, 6> merlin_mr6500<float>();
 template ChainModel<double, 6> merlin_mr6500<double>();
+// The 6-dof controller: the same NtrfcController with the serial-chain kinematics policy.
+template class NtrfcController<float, SerialChainKinematics<float, 6>>;
+template class NtrfcController<double, SerialChainKinematics<double, 6>>;
+template class NtrfcController<float, SerialChainKinematics<float, 7>>;
+template class NtrfcController<double, SerialChainKinematics<double, 7>>;
 template class ResolvedRate<float, 6>;
 template class ResolvedRate<double, 6>;
 template class ResolvedRate<float, 7>;

@@ -1,0 +1,118 @@
+// The kinematics policy of NtrfcController for a serial arm with a wrist F/T sensor.
+//
+// Frames (all poses from update(theta_A), once per tick):
+//   {B} base, {F} flange, {S} the sensor (T_F_S), {T} the tool point (T_F_T).
+//   {M}, the moving reference frame of the paper: its origin is always the tool point; its
+//   orientation is the tool's (MrfAttachment::kTool) or fixed in the base (kBase, R_B_M_fixed).
+//   Every twist and wrench the controller handles is expressed in {M} with its reference point
+//   at the origin of {M}: xdot_M = (v of the tool point, omega), F_M = (f, moment about the tool
+//   point).
+//
+// Wrench path: F_S (the wrench on the arm, in {S} at the sensor origin)
+//   - payload: weight m g (g given in {B}, rotated into {S}) at the centre of mass c_S, and
+//     optionally the inertial reaction -m a_c from the commanded acceleration
+//   then (after the conditioning in fma.hpp) transformed to {M} with r x f (Craig).
+#pragma once
+
+#include <cstdint>
+
+#include "ntrfc/resolved_rate.hpp"
+#include "ntrfc/rigid.hpp"
+#include "ntrfc/serial_chain.hpp"
+
+namespace ntrfc {
+
+enum class MrfAttachment : std::uint8_t { kTool = 0, kBase };
+
+template <class Scalar, int N>
+struct SerialChainConfig {
+  ChainModel<Scalar, N> chain;
+  Transform<Scalar> T_F_S;  ///< sensor frame on the flange
+  Transform<Scalar> T_F_T;  ///< tool point (origin of {M}) on the flange
+  MrfAttachment mrf = MrfAttachment::kTool;
+  Mat3<Scalar> R_B_M_fixed = Mat3<Scalar>::Identity();  ///< orientation of {M} with kBase
+  Vec3<Scalar> gravity_B = Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(-9.80665));  ///< m/s^2
+  Scalar payload_mass_kg = Scalar(0);                    ///< outboard of the sensor
+  Vec3<Scalar> payload_com_S = Vec3<Scalar>::Zero();     ///< its centre of mass in {S}, m
+  bool inertial_compensation = false;
+  ResolvedRateParams<Scalar> resolved_rate;
+};
+
+template <class Scalar, int N>
+class SerialChainKinematics {
+ public:
+  static constexpr int kCart = 6;
+  static constexpr int kJoints = N;
+  using CartVec = Cartesian<Scalar, 6>;
+  using JointVec = Joints<Scalar, N>;
+  using Config = SerialChainConfig<Scalar, N>;
+
+  explicit SerialChainKinematics(const Config& c = Config())
+      : c_(c), rr_(c.resolved_rate), T_T_S_(c.T_F_T.inverse() * c.T_F_S) {}
+
+  const Config& config() const { return c_; }
+
+  /// Joint position and rate limits of the chain, for NtrfcParams.
+  void limits(JointVec& theta_min, JointVec& theta_max, JointVec& thetadot_max) const {
+    for (int i = 0; i < N; ++i) {
+      const JointModel<Scalar>& j = c_.chain.joints[static_cast<size_t>(i)];
+      theta_min(i) = j.lower;
+      theta_max(i) = j.upper;
+      thetadot_max(i) = j.max_rate;
+    }
+  }
+
+  void reset() { rr_.reset(); }
+
+  void update(const JointVec& theta_A) {
+    Jacobian<Scalar, N> J_B;
+    const Transform<Scalar> T_B_T = jacobian_base<Scalar, N>(c_.chain, theta_A, c_.T_F_T, J_B);
+    const Transform<Scalar> T_B_S = T_B_T * T_T_S_;
+    T_B_M_.R = c_.mrf == MrfAttachment::kTool ? T_B_T.R : c_.R_B_M_fixed;
+    T_B_M_.p = T_B_T.p;
+    J_M_ = rotate_jacobian<Scalar, N>(T_B_M_.R, J_B);
+    T_M_S_ = T_B_M_.inverse() * T_B_S;
+    g_S_ = T_B_S.R.transpose() * c_.gravity_B;
+  }
+
+  /// F_S minus the wrench the payload exerts on the sensor at this pose. accel_M is the
+  /// commanded acceleration of {M} (linear m/s^2, angular rad/s^2, in {M}), used only with
+  /// inertial_compensation (centripetal terms neglected: slow motions, as the paper's).
+  CartVec compensate_payload(const CartVec& F_S, const CartVec& accel_M) const {
+    if (c_.payload_mass_kg == Scalar(0)) return F_S;
+    Vec3<Scalar> a_S = g_S_;
+    if (c_.inertial_compensation) {
+      const Vec3<Scalar> r_M = T_M_S_ * c_.payload_com_S;  // centre of mass from the {M} origin
+      const Vec3<Scalar> a_com_M = accel_M.template head<3>() + accel_M.template tail<3>().cross(r_M);
+      a_S -= T_M_S_.R.transpose() * a_com_M;
+    }
+    const Vec3<Scalar> f = c_.payload_mass_kg * a_S;
+    CartVec out = F_S;
+    out.template head<3>() -= f;
+    out.template tail<3>() -= c_.payload_com_S.cross(f);
+    return out;
+  }
+
+  CartVec wrench_to_control_frame(const CartVec& F_S) const { return transform_wrench(T_M_S_, F_S); }
+
+  bool joint_rates(const CartVec& xdot_M, const JointVec& thetadot_max, JointVec& thetadot) {
+    return rr_.solve(J_M_, xdot_M, thetadot_max, thetadot);
+  }
+
+  Scalar sigma_min() const { return rr_.telemetry().sigma_min; }
+  Scalar condition() const { return rr_.telemetry().condition; }
+  const ResolvedRateTelemetry<Scalar>& rate_telemetry() const { return rr_.telemetry(); }
+  const Transform<Scalar>& T_B_M() const { return T_B_M_; }
+  const Transform<Scalar>& T_M_S() const { return T_M_S_; }
+  const Jacobian<Scalar, N>& J_M() const { return J_M_; }
+
+ private:
+  Config c_;
+  ResolvedRate<Scalar, N> rr_;
+  Transform<Scalar> T_T_S_;  ///< sensor in the tool frame, fixed
+  Transform<Scalar> T_B_M_, T_M_S_;
+  Jacobian<Scalar, N> J_M_ = Jacobian<Scalar, N>::Zero();
+  Vec3<Scalar> g_S_ = Vec3<Scalar>::Zero();
+};
+
+}  // namespace ntrfc

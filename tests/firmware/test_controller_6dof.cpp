@@ -1,0 +1,247 @@
+// The NTRFC controller on a 6-joint arm: the same NtrfcController as the 1P, with the
+// serial-chain kinematics policy. Wrench transforms and payload checked against Orocos KDL.
+#include <random>
+
+#include <gtest/gtest.h>
+#include <kdl/frames.hpp>
+
+#include "ntrfc/controller.hpp"
+#include "ntrfc/robots.hpp"
+#include "ntrfc/serial_chain_kinematics.hpp"
+
+namespace {
+
+using namespace ntrfc;
+using Kin = SerialChainKinematics<double, 6>;
+using Controller = NtrfcController<double, Kin>;
+using Q = Joints<double, 6>;
+using W = Wrench<double>;
+
+const Q kMerlinNominal = (Q() << -1.0, 0.4, -0.6, 0.3, 0.6, 0.2).finished();
+
+Kin::Config merlin_config(MrfAttachment mrf = MrfAttachment::kTool) {
+  Kin::Config c;
+  c.chain = merlin_mr6500<double>();
+  c.T_F_S = from_xyz_rpy<double>(Vec3<double>(-0.03, 0, 0), Vec3<double>(0, M_PI / 2, 0));  // sensor on the flange
+  c.T_F_T = from_xyz_rpy<double>(Vec3<double>(-0.20, 0.08, 0.02), Vec3<double>(0.2, -0.1, 0.4));  // L-shaped peg tip
+  c.mrf = mrf;
+  c.R_B_M_fixed = rpy<double>(0.0, 0.0, 0.5);
+  return c;
+}
+
+KDL::Frame kdl(const Transform<double>& T) {
+  return KDL::Frame(KDL::Rotation(T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0),
+                                  T.R(2, 1), T.R(2, 2)),
+                    KDL::Vector(T.p(0), T.p(1), T.p(2)));
+}
+W from_kdl(const KDL::Wrench& w) {
+  W out;
+  out << w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(), w.torque.z();
+  return out;
+}
+KDL::Wrench to_kdl(const W& w) { return KDL::Wrench(KDL::Vector(w(0), w(1), w(2)), KDL::Vector(w(3), w(4), w(5))); }
+
+Controller::Params params(const Kin& kin) {
+  Controller::Params p;
+  p.dt_s = 0.001;
+  p.law.K_F << -0.01, -0.02, -0.03, -0.4, -0.5, -0.6;
+  kin.limits(p.theta_min, p.theta_max, p.thetadot_max);
+  return p;
+}
+
+Controller::Inputs inputs(const Q& theta_A, const W& F_S, const Twist<double>& xdot_C = Twist<double>::Zero()) {
+  Controller::Inputs in;
+  in.theta_A = theta_A;
+  in.F_S = F_S;
+  in.xdot_C = xdot_C;
+  in.master_ok = in.ft_ok = in.joints_ok = true;
+  return in;
+}
+
+TEST(Kinematics6, WrenchTransformMatchesKdl) {
+  for (MrfAttachment mrf : {MrfAttachment::kTool, MrfAttachment::kBase}) {
+    Kin kin(merlin_config(mrf));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int n = 0; n < 200; ++n) {
+      Q q = kMerlinNominal;
+      for (int i = 0; i < 6; ++i) q(i) += 0.5 * u(rng);
+      kin.update(q);
+      W F_S;
+      for (int i = 0; i < 6; ++i) F_S(i) = 10 * u(rng);
+      // KDL: Frame * Wrench re-expresses the wrench and moves its reference point.
+      const W expect = from_kdl(kdl(kin.T_M_S()) * to_kdl(F_S));
+      EXPECT_LT((kin.wrench_to_control_frame(F_S) - expect).norm(), 1e-12);
+    }
+  }
+}
+
+TEST(Kinematics6, MrfAttachmentsDifferOnlyInOrientation) {
+  Kin tool(merlin_config(MrfAttachment::kTool)), base(merlin_config(MrfAttachment::kBase));
+  tool.update(kMerlinNominal);
+  base.update(kMerlinNominal);
+  EXPECT_LT((tool.T_B_M().p - base.T_B_M().p).norm(), 1e-15);  // same reference point: the tool tip
+  EXPECT_LT((base.T_B_M().R - rpy<double>(0, 0, 0.5)).norm(), 1e-15);
+  // The same joint rates produce the same physical twist, expressed in each frame.
+  const Q qd = (Q() << 0.1, -0.2, 0.3, 0.1, 0.2, -0.1).finished();
+  const Twist<double> t_tool = tool.J_M() * qd, t_base = base.J_M() * qd;
+  const Mat3<double> R_base_tool = base.T_B_M().R.transpose() * tool.T_B_M().R;
+  EXPECT_LT((R_base_tool * t_tool.head<3>() - t_base.head<3>()).norm(), 1e-12);
+  EXPECT_LT((R_base_tool * t_tool.tail<3>() - t_base.tail<3>()).norm(), 1e-12);
+}
+
+TEST(Kinematics6, PayloadIsCompensatedAtEveryPose) {
+  // The sensor reading of a 1.2 kg peg holder, computed independently with KDL (weight at the
+  // centre of mass, moved to the sensor frame), is removed at every pose.
+  Kin::Config c = merlin_config();
+  c.payload_mass_kg = 1.2;
+  c.payload_com_S = Vec3<double>(0.01, -0.02, 0.08);
+  Kin kin(c);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int n = 0; n < 200; ++n) {
+    Q q = kMerlinNominal;
+    for (int i = 0; i < 6; ++i) q(i) += u(rng);
+    kin.update(q);
+    const Transform<double> T_B_S = kin.T_B_M() * kin.T_M_S();
+    const KDL::Frame T_S_com(kdl(T_B_S).M.Inverse(), KDL::Vector(c.payload_com_S(0), c.payload_com_S(1), c.payload_com_S(2)));
+    // Weight expressed in base axes at the centre of mass -> sensor axes at the sensor origin.
+    const KDL::Wrench weight_S = T_S_com * KDL::Wrench(KDL::Vector(0, 0, -9.80665 * 1.2), KDL::Vector::Zero());
+    const W reading = from_kdl(weight_S);
+    EXPECT_LT(kin.compensate_payload(reading, W::Zero()).norm(), 1e-12);
+  }
+}
+
+TEST(Kinematics6, InertialCompensationRemovesTheReactionOfAcceleration) {
+  Kin::Config c = merlin_config();
+  c.payload_mass_kg = 2.0;
+  c.payload_com_S = Vec3<double>(0, 0, 0.05);
+  c.gravity_B.setZero();  // isolate the inertial part
+  c.inertial_compensation = true;
+  Kin kin(c);
+  kin.update(kMerlinNominal);
+  W accel_M = W::Zero();
+  accel_M(0) = 0.5;  // 0.5 m/s^2 along x of {M}, no angular acceleration
+  // The payload pushes back on the sensor with -m a, expressed in {S}.
+  const Vec3<double> f_S = kin.T_M_S().R.transpose() * Vec3<double>(-2.0 * 0.5, 0, 0);
+  W reading;
+  reading << f_S, c.payload_com_S.cross(f_S);
+  EXPECT_LT(kin.compensate_payload(reading, accel_M).norm(), 1e-12);
+  c.inertial_compensation = false;
+  EXPECT_GT(Kin(c).compensate_payload(reading, accel_M).norm(), 0.9);
+}
+
+TEST(Controller6, EachAxisAccommodatesOnItsOwn) {
+  // A wrench on one axis of {M}, applied as the sensor would read it, moves that axis only,
+  // at K_F of that axis: a cross-wired axis fails.
+  Kin kin(merlin_config());
+  Controller ctl(kin);
+  ASSERT_EQ(ctl.configure(params(kin)), ConfigStatus::kOk);
+  for (int axis = 0; axis < 6; ++axis) {
+    ASSERT_TRUE(ctl.reset(kMerlinNominal));
+    kin.update(kMerlinNominal);
+    W F_M = W::Zero();
+    F_M(axis) = axis < 3 ? 5.0 : 0.5;
+    const W F_S = transform_wrench(kin.T_M_S().inverse(), F_M);
+    Controller::Outputs out;
+    ctl.step(inputs(kMerlinNominal, F_S), out);
+    ASSERT_EQ(out.status, StepStatus::kRunning);
+    for (int i = 0; i < 6; ++i) {
+      const double expect = i == axis ? ctl.params().law.K_F(i) * F_M(i) : 0.0;
+      EXPECT_NEAR(out.xdot_F(i), expect, 1e-12) << "axis " << axis << " component " << i;
+      EXPECT_NEAR(out.F_M(i), F_M(i), 1e-12);
+    }
+    // And the joints move so that the tool twists exactly by -xdot_F (J_M thetadot = xdot_M).
+    EXPECT_LT((ctl.kinematics().J_M() * out.thetadot_C - out.xdot_M).norm(), 1e-10);
+  }
+}
+
+TEST(Controller6, FreeMotionFollowsTheCommandedTwist) {
+  // Perfect servos (theta_A = theta_C): 1 s of a constant twist in a base-fixed {M} moves the
+  // tool point by v t along {M}'s axes and turns it by omega t.
+  Kin kin(merlin_config(MrfAttachment::kBase));
+  Controller ctl(kin);
+  ASSERT_EQ(ctl.configure(params(kin)), ConfigStatus::kOk);
+  ASSERT_TRUE(ctl.reset(kMerlinNominal));
+  Twist<double> xdot;
+  xdot << 0.02, -0.03, 0.01, 0.0, 0.0, 0.05;
+  Kin probe(merlin_config(MrfAttachment::kBase));
+  probe.update(kMerlinNominal);
+  const Transform<double> start = probe.T_B_M();
+  Controller::Outputs out;
+  Q q = kMerlinNominal;
+  for (int k = 0; k < 1000; ++k) {
+    ctl.step(inputs(q, W::Zero(), xdot), out);
+    ASSERT_EQ(out.status, StepStatus::kRunning);
+    q = out.theta_C;
+  }
+  probe.update(q);
+  const Vec3<double> moved_M = start.R.transpose() * (probe.T_B_M().p - start.p);
+  EXPECT_LT((moved_M - xdot.head<3>()).norm(), 2e-4);  // forward Euler at 1 kHz
+  // Tool orientation: turned about z of {M} by 0.05 rad (kBase: the frame itself stays put).
+  Kin tool0(merlin_config()), tool1(merlin_config());
+  tool0.update(kMerlinNominal);
+  tool1.update(q);
+  const Mat3<double> dR = tool1.T_B_M().R * tool0.T_B_M().R.transpose();  // in base axes
+  const Eigen::AngleAxisd aa(dR);
+  const Vec3<double> rot_M = start.R.transpose() * (aa.axis() * aa.angle());
+  EXPECT_LT((rot_M - xdot.tail<3>()).norm(), 2e-4);
+}
+
+TEST(Controller6, SettlesAtRateOverGainOnEveryAxisAgainstASpringEnvironment) {
+  // A stiff 6-axis spring at the tool point (kinematic, perfect servos): in steady state the
+  // contact wrench is s xdot_C / K_F on each axis, whatever the stiffness.
+  Kin kin(merlin_config(MrfAttachment::kBase));
+  Controller ctl(kin);
+  Controller::Params p = params(kin);
+  p.law.rate_scale << 1, 1, 1, 1, 1, 2;
+  ASSERT_EQ(ctl.configure(p), ConfigStatus::kOk);
+  ASSERT_TRUE(ctl.reset(kMerlinNominal));
+  Kin probe(merlin_config(MrfAttachment::kBase)), tool(merlin_config(MrfAttachment::kTool));
+  probe.update(kMerlinNominal);
+  tool.update(kMerlinNominal);
+  const Transform<double> x0 = probe.T_B_M();
+  const Mat3<double> R0_tool = tool.T_B_M().R;
+  const Vec3<double> k_lin(4000, 8000, 2000);
+  const Vec3<double> k_rot(40, 30, 20);
+  Twist<double> xdot_C;
+  xdot_C << 0.01, -0.02, 0.015, 0.02, -0.01, 0.005;
+  Q q = kMerlinNominal;
+  Controller::Outputs out;
+  for (int k = 0; k < 8000; ++k) {
+    probe.update(q);
+    tool.update(q);
+    // Environment wrench on the tool, in {M} at the tool point: -K (displacement from x0), the
+    // rotation being the tool's, expressed in the axes of {M}.
+    const Vec3<double> dp = x0.R.transpose() * (probe.T_B_M().p - x0.p);
+    const Eigen::AngleAxisd aa(tool.T_B_M().R * R0_tool.transpose());
+    const Vec3<double> dth = x0.R.transpose() * (aa.axis() * aa.angle());
+    W F_M;
+    F_M << -k_lin.cwiseProduct(dp), -k_rot.cwiseProduct(dth);
+    const W F_S = transform_wrench(probe.T_M_S().inverse(), F_M);
+    ctl.step(inputs(q, F_S, xdot_C), out);
+    ASSERT_EQ(out.status, StepStatus::kRunning);
+    q = out.theta_C;
+  }
+  for (int i = 0; i < 6; ++i) {
+    const double expect = p.law.rate_scale(i) * xdot_C(i) / p.law.K_F(i);
+    EXPECT_NEAR(out.F_M(i), expect, 0.01 * std::fabs(expect)) << "axis " << i;
+  }
+}
+
+TEST(Controller6, ReportsSingularityTelemetry) {
+  Kin kin(merlin_config());
+  Controller ctl(kin);
+  ASSERT_EQ(ctl.configure(params(kin)), ConfigStatus::kOk);
+  Q q = kMerlinNominal;
+  q(4) = 0.0;  // wrist singular
+  ASSERT_TRUE(ctl.reset(q));
+  Controller::Outputs out;
+  ctl.step(inputs(q, W::Zero(), Twist<double>::Constant(0.01)), out);
+  EXPECT_EQ(out.status, StepStatus::kRunning);
+  EXPECT_LT(out.sigma_min, 1e-3);
+  EXPECT_GT(out.condition, 1e3);
+  EXPECT_TRUE(out.thetadot_C.allFinite());
+}
+
+}  // namespace
