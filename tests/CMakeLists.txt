@@ -35,7 +35,11 @@ ntrfc_test(test_host_sim
 # The control step allocates nothing after initialisation: counted through malloc hooks, which
 # the sanitizers' own allocators would hide, so only in the plain build.
 if(NOT NTRFC_SANITIZE)
-  ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp)
+  ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp support/alloc_counter.cpp)
+  # The 6-dof step, also under Eigen's runtime guard (its asserts need NDEBUG off).
+  ntrfc_test(test_no_alloc_6dof firmware/test_no_alloc_6dof.cpp support/alloc_counter.cpp)
+  target_compile_definitions(test_no_alloc_6dof PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(test_no_alloc_6dof PRIVATE -UNDEBUG)
 endif()
 
 # The command line: bad input gets one line, exit status 2 and no output file.

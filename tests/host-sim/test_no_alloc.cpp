@@ -1,42 +1,18 @@
 // The control step allocates nothing after initialisation: every allocation made by the
 // process is counted through replaced malloc/calloc/realloc and operator new, and the count
 // over 20,000 control ticks must be zero.
-#include <dlfcn.h>
-
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
 #include <gtest/gtest.h>
 
+#include "../support/alloc_counter.hpp"
 #include "ntrfc/controller.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "ntrfc/sim/devices_1p.hpp"
 
-extern "C" void* __libc_malloc(size_t);
-extern "C" void* __libc_calloc(size_t, size_t);
-extern "C" void* __libc_realloc(void*, size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" void* malloc(size_t n) { note(); return __libc_malloc(n); }
-extern "C" void* calloc(size_t a, size_t b) { note(); return __libc_calloc(a, b); }
-extern "C" void* realloc(void* p, size_t n) { note(); return __libc_realloc(p, n); }
-extern "C" void free(void* p) { __libc_free(p); }
-void* operator new(size_t n) { note(); if (void* p = __libc_malloc(n ? n : 1)) return p; throw std::bad_alloc(); }
-void* operator new[](size_t n) { note(); if (void* p = __libc_malloc(n ? n : 1)) return p; throw std::bad_alloc(); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, size_t) noexcept { __libc_free(p); }
+using ntrfc::test::start_counting_allocations;
+using ntrfc::test::stop_counting_allocations;
 
 namespace {
 
@@ -61,11 +37,9 @@ long allocations_over_ticks(int ticks) {
   long during_ticks = 0;
   for (int k = 0; k < ticks; ++k) {
     clock.t_s = k * 1e-3;
-    g_allocations = 0;
-    g_counting = true;
+    start_counting_allocations();
     tick.tick();
-    g_counting = false;
-    during_ticks += g_allocations;
+    during_ticks += stop_counting_allocations();
     plant.advance(act.f_A_N(), 1e-3);
   }
   EXPECT_TRUE(plant.in_contact());  // free motion, the transition and contact all exercised
@@ -74,12 +48,11 @@ long allocations_over_ticks(int ticks) {
 
 TEST(NoAlloc, HookCountsAllocations) {
   // The hook itself works: an allocation while counting is seen.
-  g_allocations = 0;
-  g_counting = true;
+  start_counting_allocations();
   void* volatile p = std::malloc(64);
-  g_counting = false;
+  const long n = stop_counting_allocations();
   std::free(p);
-  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_GE(n, 1);
 }
 
 TEST(NoAlloc, ControlTickAllocatesNothingDouble) { EXPECT_EQ(allocations_over_ticks<double>(20000), 0); }

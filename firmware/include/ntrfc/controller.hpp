@@ -115,7 +115,7 @@ class NtrfcController {
   bool reset(const JointVec& theta_A) {
     if (!configured_ || !all_finite(theta_A)) return false;
     theta_C_ = theta_A;
-    xdot_M_prev_.setZero();
+    xdot_cmd_prev_.setZero();
     accel_M_.setZero();
     fma_.reset();
     kin_.reset();
@@ -156,9 +156,12 @@ class NtrfcController {
       hold(in, joints_valid, out, StepStatus::kHoldSolveFailed);
       return;
     }
-    // The commanded Cartesian acceleration, for the optional inertial compensation next tick.
-    accel_M_ = (rates.xdot_M - xdot_M_prev_) / params_.dt_s;
-    xdot_M_prev_ = rates.xdot_M;
+    // The operator's commanded acceleration, for the optional inertial compensation next tick.
+    // Not that of xdot_M: xdot_M depends on F_M, and feeding its derivative back into F_M is a
+    // loop of gain m |K_F| / dt (10 for 1 kg, K_F = -0.01, 1 kHz), unstable above 1.
+    const CartVec xdot_cmd = params_.law.rate_scale.cwiseProduct(in.xdot_C);
+    accel_M_ = (xdot_cmd - xdot_cmd_prev_) / params_.dt_s;
+    xdot_cmd_prev_ = xdot_cmd;
 
     // Integrate, then clamp to the limits (widened to include theta_C itself, so a command
     // never jumps); the rate sent on is the one actually integrated.
@@ -203,7 +206,7 @@ class NtrfcController {
   WrenchConditioner<Scalar, kCart> fma_;
   Params params_{};
   JointVec theta_C_ = JointVec::Zero();
-  CartVec xdot_M_prev_ = CartVec::Zero();
+  CartVec xdot_cmd_prev_ = CartVec::Zero();
   CartVec accel_M_ = CartVec::Zero();
   bool configured_ = false;
   bool armed_ = false;

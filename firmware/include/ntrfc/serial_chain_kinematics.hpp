@@ -76,8 +76,8 @@ class SerialChainKinematics {
   }
 
   /// F_S minus the wrench the payload exerts on the sensor at this pose. accel_M is the
-  /// commanded acceleration of {M} (linear m/s^2, angular rad/s^2, in {M}), used only with
-  /// inertial_compensation (centripetal terms neglected: slow motions, as the paper's).
+  /// operator's commanded acceleration of {M} (linear m/s^2, angular rad/s^2, in {M}), used only
+  /// with inertial_compensation (centripetal terms neglected: slow motions, as the paper's).
   CartVec compensate_payload(const CartVec& F_S, const CartVec& accel_M) const {
     if (c_.payload_mass_kg == Scalar(0)) return F_S;
     Vec3<Scalar> a_S = g_S_;
