@@ -1,4 +1,12 @@
-# Benchmarks (Google Benchmark). Figures go to the README; nothing here is asserted in a test.
-add_executable(ntrfc-bench bench_1p.cpp)
-target_link_libraries(ntrfc-bench PRIVATE ntrfc_sim benchmark::benchmark)
+# Benchmarks (Google Benchmark), one binary. Figures go to the README; nothing here is
+# asserted in a test. KDL is linked only here and in the tests, as the reference to beat.
+find_package(orocos_kdl REQUIRED)
+add_executable(ntrfc-bench bench_1p.cpp bench_6dof.cpp)
+target_link_libraries(ntrfc-bench PRIVATE ntrfc_sim benchmark::benchmark ${orocos_kdl_LIBRARIES})
+target_include_directories(ntrfc-bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(ntrfc-bench PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The instruction counter's driver (run under callgrind by tools/bench/icount).
+add_executable(ntrfc-icount icount_6dof.cpp)
+target_link_libraries(ntrfc-icount PRIVATE ntrfc::firmware ${orocos_kdl_LIBRARIES})
+target_include_directories(ntrfc-icount PRIVATE ${orocos_kdl_INCLUDE_DIRS})

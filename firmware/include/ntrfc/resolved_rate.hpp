@@ -1,21 +1,23 @@
 // Resolved rate, continuous through singularities: thetadot = J^-1 xdot in the regular workspace,
 // damped least squares ramping in as the smallest singular value falls below a threshold.
 //
-//   G = J J^T (6x6)
-//   sigma_min estimated by inverse iteration on G (fixed count, warm-started tick to tick)
+//   sigma_min estimated by inverse iteration (fixed count, warm-started tick to tick):
+//     N = 6: on J^T J through the LU of J (Gaussian elimination with partial pivoting), so the
+//            regular-workspace solve reuses the same factorisation;
+//     N > 6: on G = J J^T through its Cholesky factor (with a tiny floor).
 //   lambda^2 = 0                                         if sigma_min >= eps
 //            = (1 - (sigma_min / eps)^2) lambda_max^2     otherwise          (continuous at eps)
-//   N = 6, lambda = 0: LU with partial pivoting of J (Gaussian elimination, as the paper)
-//   otherwise:         thetadot = J^T (G + lambda^2 I)^-1 xdot   (Cholesky)  = the damped
+//   N = 6, lambda = 0: thetadot = J^-1 xdot from the LU (Gaussian elimination, as the paper)
+//   otherwise:         thetadot = J^T (J J^T + lambda^2 I)^-1 xdot (Cholesky) = the damped
 //                      pseudoinverse; for N > 6 with lambda = 0 the minimum-norm solution
 //
 // At lambda = 0 both branches are the same solution (J^T (J J^T)^-1 = J^-1 for a square J), so
 // switching between them is not a discontinuity. Then the whole vector is scaled down, if
 // needed, so that no joint exceeds its rate limit: the Cartesian direction is kept.
 //
-// Fixed work per call: one 6x6 Cholesky for the estimate, `kInverseIterations` triangular solve
-// pairs, one power-iteration step for sigma_max, then one LU or one more Cholesky. The first call
-// after reset() runs `kInitialIterations` instead, to converge from a cold start.
+// Fixed work per call: one factorisation, `kInverseIterations` solve pairs, one power-iteration
+// step for sigma_max (telemetry), and in the singular neighbourhood one 6x6 Cholesky more. The
+// first call after reset() iterates `kInitialIterations` times, to converge from a cold start.
 #pragma once
 
 #include <cmath>
@@ -24,6 +26,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "ntrfc/lu.hpp"
 #include "ntrfc/serial_chain.hpp"
 
 namespace ntrfc {
@@ -48,10 +51,11 @@ class ResolvedRate {
   static_assert(N >= 6, "resolved rate needs at least six joints for a six-dof twist");
 
  public:
-  static constexpr int kInverseIterations = 2;       ///< per call, warm-started
+  static constexpr int kInverseIterations = 1;       ///< per call, warm-started
   static constexpr int kInitialIterations = 12;      ///< on the first call after reset()
   using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
   using V6 = Vec<Scalar, 6>;
+  using VN = Joints<Scalar, N>;
 
   explicit ResolvedRate(const ResolvedRateParams<Scalar>& p = {}) : p_(p) { reset(); }
 
@@ -60,8 +64,9 @@ class ResolvedRate {
 
   /// Forget the warm-start vectors (e.g. at enable).
   void reset() {
-    v_min_.setConstant(Scalar(1) / std::sqrt(Scalar(6)));
+    v_min_.setConstant(Scalar(1) / std::sqrt(Scalar(N)));
     v_max_ = v_min_;
+    u_min_.setConstant(Scalar(1) / std::sqrt(Scalar(6)));
     warm_ = false;
   }
 
@@ -69,8 +74,7 @@ class ResolvedRate {
   /// (> 0). Returns false only if the result is not finite.
   bool solve(const Jacobian<Scalar, N>& J, const V6& xdot, const Joints<Scalar, N>& max_rate,
              Joints<Scalar, N>& thetadot) {
-    const Mat6 G = J * J.transpose();
-    estimate_singular_values(G);
+    const bool lu_ok = estimate_singular_values(J);
 
     const Scalar eps = p_.sigma_threshold;
     Scalar lambda2 = Scalar(0);
@@ -80,14 +84,22 @@ class ResolvedRate {
     }
     tel_.lambda = std::sqrt(lambda2);
 
-    if (N == 6 && lambda2 == Scalar(0)) {
-      const Eigen::PartialPivLU<Eigen::Matrix<Scalar, 6, 6>> lu(J.template leftCols<6>());
-      thetadot.template head<6>() = lu.solve(xdot);
-    } else {
-      const Eigen::LLT<Mat6> llt(G + lambda2 * Mat6::Identity());
-      thetadot = J.transpose() * llt.solve(xdot);
+    if constexpr (N == 6) {
+      if (lambda2 == Scalar(0) && lu_ok) {
+        thetadot = lu_.solve(xdot);
+        return finish(max_rate, thetadot);
+      }
     }
+    const Mat6 G = J * J.transpose();
+    const Eigen::LLT<Mat6> llt(G + lambda2 * Mat6::Identity());
+    thetadot = J.transpose() * llt.solve(xdot);
+    return finish(max_rate, thetadot);
+  }
 
+  const ResolvedRateTelemetry<Scalar>& telemetry() const { return tel_; }
+
+ private:
+  bool finish(const Joints<Scalar, N>& max_rate, Joints<Scalar, N>& thetadot) {
     // Joint-rate limits: scale the whole vector.
     Scalar scale = Scalar(1);
     for (int i = 0; i < N; ++i) {
@@ -99,39 +111,60 @@ class ResolvedRate {
     return all_finite(thetadot);
   }
 
-  const ResolvedRateTelemetry<Scalar>& telemetry() const { return tel_; }
-
- private:
-  void estimate_singular_values(const Mat6& G) {
-    // A floor keeps G + mu I positive definite at an exact singularity.
-    const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
-    const Eigen::LLT<Mat6> llt(G + mu * Mat6::Identity());
-    V6 v = v_min_;
+  /// Updates the sigma_min / sigma_max estimates and their warm-start vectors. For N = 6 also
+  /// factors J (returns whether the LU succeeded, i.e. no zero pivot).
+  bool estimate_singular_values(const Jacobian<Scalar, N>& J) {
     const int iterations = warm_ ? kInverseIterations : kInitialIterations;
-    for (int k = 0; k < iterations; ++k) {
-      V6 y = llt.solve(v);
-      const Scalar n = y.norm();
-      if (!(n > Scalar(0)) || !is_finite(n)) break;
-      v = y / n;
+    bool lu_ok = false;
+    Scalar smin = Scalar(0);
+    if constexpr (N == 6) {
+      // Inverse iteration on J^T J through the LU of J: v <- (J^T J)^-1 v, normalised.
+      lu_ok = lu_.factor(J);
+      VN v = v_min_;
+      bool finite = lu_ok;
+      for (int k = 0; k < iterations && finite; ++k) {
+        const VN y = lu_.solve(lu_.solve_transpose(v));
+        const Scalar n = y.norm();
+        finite = n > Scalar(0) && is_finite(n);
+        if (finite) v = y / n;
+      }
+      if (finite) v_min_ = v;
+      smin = finite ? (J * v_min_).norm() : Scalar(0);  // ||J v|| >= sigma_min
+    } else {
+      // Inverse iteration on G = J J^T through its Cholesky factor; a floor keeps it positive
+      // definite at an exact singularity.
+      const Mat6 G = J * J.transpose();
+      const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
+      const Eigen::LLT<Mat6> llt(G + mu * Mat6::Identity());
+      V6 v = u_min_;
+      for (int k = 0; k < iterations; ++k) {
+        const V6 y = llt.solve(v);
+        const Scalar n = y.norm();
+        if (!(n > Scalar(0)) || !is_finite(n)) break;
+        v = y / n;
+      }
+      u_min_ = v;
+      const Scalar l = v.dot(G * v);  // Rayleigh quotient >= lambda_min(G)
+      smin = std::sqrt(l > Scalar(0) ? l : Scalar(0));
     }
-    const Scalar lmin = v.dot(G * v);  // Rayleigh quotient >= lambda_min(G)
-    v_min_ = v;
+    // Power iteration on J^T J for sigma_max (telemetry: the condition number).
     for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
-      const V6 w = G * v_max_;
+      const VN w = J.transpose() * (J * v_max_);
       const Scalar wn = w.norm();
       if (wn > Scalar(0) && is_finite(wn)) v_max_ = w / wn;
     }
     warm_ = true;
-    const Scalar lmax = v_max_.dot(G * v_max_);
-    tel_.sigma_min = std::sqrt(lmin > Scalar(0) ? lmin : Scalar(0));
-    tel_.sigma_max = std::sqrt(lmax > Scalar(0) ? lmax : Scalar(0));
-    tel_.condition = tel_.sigma_min > Scalar(0) ? tel_.sigma_max / tel_.sigma_min
-                                                : std::numeric_limits<Scalar>::max();
+    tel_.sigma_min = smin;
+    tel_.sigma_max = (J * v_max_).norm();
+    tel_.condition = smin > Scalar(0) ? tel_.sigma_max / smin : std::numeric_limits<Scalar>::max();
+    return lu_ok;
   }
 
   ResolvedRateParams<Scalar> p_;
   ResolvedRateTelemetry<Scalar> tel_;
-  V6 v_min_, v_max_;
+  FixedLu<Scalar, 6> lu_;
+  VN v_min_ = VN::Zero(), v_max_ = VN::Zero();  ///< right singular vector estimates (N = 6)
+  V6 u_min_ = V6::Constant(Scalar(1) / std::sqrt(Scalar(6)));  ///< left, for N > 6
   bool warm_ = false;
 };
 

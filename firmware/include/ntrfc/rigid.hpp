@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>  // cross()
 
+#include "ntrfc/sincos.hpp"
 #include "ntrfc/types.hpp"
 
 namespace ntrfc {
@@ -39,9 +40,9 @@ struct Transform {
 /// Rotation about a unit axis by an angle (Rodrigues).
 template <class Scalar>
 Mat3<Scalar> axis_angle(const Vec3<Scalar>& axis, Scalar angle_rad) {
-  using std::cos;
-  using std::sin;
-  const Scalar c = cos(angle_rad), s = sin(angle_rad), v = Scalar(1) - c;
+  Scalar s, c;
+  sincos(angle_rad, s, c);
+  const Scalar v = Scalar(1) - c;
   const Scalar x = axis(0), y = axis(1), z = axis(2);
   Mat3<Scalar> R;
   R << c + x * x * v, x * y * v - z * s, x * z * v + y * s,  //

@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "ntrfc/rigid.hpp"
+#include "ntrfc/sincos.hpp"
 
 namespace ntrfc {
 
@@ -115,25 +116,83 @@ Transform<Scalar> forward_kinematics(const ChainModel<Scalar, N>& m, const Joint
 template <class Scalar, int N>
 using Jacobian = Eigen::Matrix<Scalar, 6, N>;
 
+/// A chain prepared for the control tick: per joint, what its origin and motion need, decided
+/// once (whether the origin rotates, whether the axis is a principal one) instead of every tick.
+template <class Scalar>
+struct JointStep {
+  Mat3<Scalar> R_origin;
+  Vec3<Scalar> p_origin;
+  Vec3<Scalar> axis;
+  bool origin_rotates = true;
+  int principal = -1;    ///< 0, 1, 2 for an axis +-x, +-y, +-z; -1 otherwise
+  Scalar sign = Scalar(1);  ///< of the principal axis
+  JointType type = JointType::kRevolute;
+};
+
+template <class Scalar, int N>
+struct CompiledChain {
+  std::array<JointStep<Scalar>, N> steps{};
+  Transform<Scalar> T_last_F;
+};
+
+template <class Scalar, int N>
+CompiledChain<Scalar, N> compile(const ChainModel<Scalar, N>& m) {
+  CompiledChain<Scalar, N> c;
+  for (int i = 0; i < N; ++i) {
+    const JointModel<Scalar>& j = m.joints[static_cast<size_t>(i)];
+    JointStep<Scalar>& st = c.steps[static_cast<size_t>(i)];
+    st.R_origin = j.origin.R;
+    st.p_origin = j.origin.p;
+    st.axis = j.axis;
+    st.type = j.type;
+    st.origin_rotates = !(j.origin.R == Mat3<Scalar>::Identity());
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      if (j.axis(a) == Scalar(0) && j.axis(b) == Scalar(0) && (j.axis(k) == Scalar(1) || j.axis(k) == Scalar(-1))) {
+        st.principal = k;
+        st.sign = j.axis(k);
+      }
+    }
+  }
+  c.T_last_F = m.T_last_F;
+  return c;
+}
+
 /// Geometric Jacobian of a frame {E} rigidly attached to the flange (T_F_E), with its reference
 /// point at the origin of {E}, expressed in the base frame {B}: twist_B@E = J_B q'. Also returns
 /// T_B_E. Rows: (v, omega).
 template <class Scalar, int N>
-Transform<Scalar> jacobian_base(const ChainModel<Scalar, N>& m, const Joints<Scalar, N>& q,
+Transform<Scalar> jacobian_base(const CompiledChain<Scalar, N>& m, const Joints<Scalar, N>& q,
                                 const Transform<Scalar>& T_F_E, Jacobian<Scalar, N>& J_B) {
   std::array<Vec3<Scalar>, N> z, o;
-  Transform<Scalar> T;
+  Mat3<Scalar> R = Mat3<Scalar>::Identity();
+  Vec3<Scalar> p = Vec3<Scalar>::Zero();
   for (int i = 0; i < N; ++i) {
-    const JointModel<Scalar>& j = m.joints[static_cast<size_t>(i)];
-    T = T * j.origin;
-    z[static_cast<size_t>(i)] = T.R * j.axis;
-    o[static_cast<size_t>(i)] = T.p;
-    T = T * joint_motion(j, q(i));
+    const JointStep<Scalar>& j = m.steps[static_cast<size_t>(i)];
+    p.noalias() += R * j.p_origin;
+    if (j.origin_rotates) R = (R * j.R_origin).eval();
+    const Vec3<Scalar> zi = j.principal >= 0 ? Vec3<Scalar>(R.col(j.principal) * j.sign) : Vec3<Scalar>(R * j.axis);
+    z[static_cast<size_t>(i)] = zi;
+    o[static_cast<size_t>(i)] = p;
+    if (j.type == JointType::kPrismatic) {
+      p += zi * q(i);
+    } else if (j.principal >= 0) {
+      // Rotation about a principal axis k mixes only the other two columns.
+      Scalar sn, cs;
+      sincos(q(i), sn, cs);
+      sn *= j.sign;
+      const int a = (j.principal + 1) % 3, b = (j.principal + 2) % 3;
+      const Vec3<Scalar> ca = R.col(a), cb = R.col(b);
+      R.col(a) = cs * ca + sn * cb;
+      R.col(b) = cs * cb - sn * ca;
+    } else {
+      R = (R * axis_angle(j.axis, q(i))).eval();
+    }
   }
-  const Transform<Scalar> T_B_E = T * m.T_last_F * T_F_E;
+  const Transform<Scalar> T_B_E = Transform<Scalar>{R, p} * m.T_last_F * T_F_E;
   for (int i = 0; i < N; ++i) {
     const Vec3<Scalar>& zi = z[static_cast<size_t>(i)];
-    if (m.joints[static_cast<size_t>(i)].type == JointType::kPrismatic) {
+    if (m.steps[static_cast<size_t>(i)].type == JointType::kPrismatic) {
       J_B.col(i) << zi, Vec3<Scalar>::Zero();
     } else {
       J_B.col(i) << zi.cross(T_B_E.p - o[static_cast<size_t>(i)]), zi;
@@ -142,13 +201,22 @@ Transform<Scalar> jacobian_base(const ChainModel<Scalar, N>& m, const Joints<Sca
   return T_B_E;
 }
 
+/// The same from the model (compiles it first): for tests and one-off use, not the tick.
+template <class Scalar, int N>
+Transform<Scalar> jacobian_base(const ChainModel<Scalar, N>& m, const Joints<Scalar, N>& q,
+                                const Transform<Scalar>& T_F_E, Jacobian<Scalar, N>& J_B) {
+  return jacobian_base<Scalar, N>(compile<Scalar, N>(m), q, T_F_E, J_B);
+}
+
 /// Re-expresses a Jacobian (or twist) from {B} to a frame with rotation R_B_X, same reference point.
 template <class Scalar, int N>
 Jacobian<Scalar, N> rotate_jacobian(const Mat3<Scalar>& R_B_X, const Jacobian<Scalar, N>& J_B) {
   Jacobian<Scalar, N> J_X;
   const Mat3<Scalar> Rt = R_B_X.transpose();
-  J_X.template topRows<3>() = Rt * J_B.template topRows<3>();
-  J_X.template bottomRows<3>() = Rt * J_B.template bottomRows<3>();
+  for (int c = 0; c < N; ++c) {
+    J_X.col(c).template head<3>().noalias() = Rt * J_B.col(c).template head<3>();
+    J_X.col(c).template tail<3>().noalias() = Rt * J_B.col(c).template tail<3>();
+  }
   return J_X;
 }
 

@@ -48,7 +48,7 @@ class SerialChainKinematics {
   using Config = SerialChainConfig<Scalar, N>;
 
   explicit SerialChainKinematics(const Config& c = Config())
-      : c_(c), rr_(c.resolved_rate), T_T_S_(c.T_F_T.inverse() * c.T_F_S) {}
+      : c_(c), chain_(compile<Scalar, N>(c.chain)), rr_(c.resolved_rate), T_T_S_(c.T_F_T.inverse() * c.T_F_S) {}
 
   const Config& config() const { return c_; }
 
@@ -66,7 +66,7 @@ class SerialChainKinematics {
 
   void update(const JointVec& theta_A) {
     Jacobian<Scalar, N> J_B;
-    const Transform<Scalar> T_B_T = jacobian_base<Scalar, N>(c_.chain, theta_A, c_.T_F_T, J_B);
+    const Transform<Scalar> T_B_T = jacobian_base<Scalar, N>(chain_, theta_A, c_.T_F_T, J_B);
     const Transform<Scalar> T_B_S = T_B_T * T_T_S_;
     T_B_M_.R = c_.mrf == MrfAttachment::kTool ? T_B_T.R : c_.R_B_M_fixed;
     T_B_M_.p = T_B_T.p;
@@ -108,6 +108,7 @@ class SerialChainKinematics {
 
  private:
   Config c_;
+  CompiledChain<Scalar, N> chain_;
   ResolvedRate<Scalar, N> rr_;
   Transform<Scalar> T_T_S_;  ///< sensor in the tool frame, fixed
   Transform<Scalar> T_B_M_, T_M_S_;
