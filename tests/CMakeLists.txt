@@ -15,7 +15,8 @@ ntrfc_test(test_firmware
   firmware/test_joint_servo.cpp
   firmware/test_controller.cpp
   firmware/test_resolved_rate.cpp
-  firmware/test_fma.cpp)
+  firmware/test_fma.cpp
+  firmware/test_numerics.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp)
 

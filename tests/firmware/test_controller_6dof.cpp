@@ -229,6 +229,36 @@ TEST(Controller6, SettlesAtRateOverGainOnEveryAxisAgainstASpringEnvironment) {
   }
 }
 
+TEST(Controller6, JointLimitsHoldWhileTheOtherJointsMove) {
+  // Drive the wrist (J5, limits +-pi/2) into its limit with a twist: J5 stops exactly there,
+  // nothing jumps, and the command stays finite.
+  Kin kin(merlin_config());
+  Controller ctl(kin);
+  ASSERT_EQ(ctl.configure(params(kin)), ConfigStatus::kOk);
+  Q q = kMerlinNominal;
+  q(4) = 1.5;
+  ASSERT_TRUE(ctl.reset(q));
+  Controller::Outputs out;
+  Q prev = q;
+  double worst_jump = 0;
+  for (int k = 0; k < 3000; ++k) {
+    kin.update(q);
+    // The twist that turns J5 positive, whatever the pose: J_M times a unit J5 rate.
+    const Twist<double> xdot = 0.2 * kin.J_M().col(4);
+    ctl.step(inputs(q, W::Zero(), xdot), out);
+    ASSERT_TRUE(out.theta_C.allFinite());
+    worst_jump = std::max(worst_jump, (out.theta_C - prev).cwiseAbs().maxCoeff());
+    prev = out.theta_C;
+    q = out.theta_C;
+  }
+  EXPECT_DOUBLE_EQ(q(4), kin.config().chain.joints[4].upper);
+  EXPECT_LT(worst_jump, 0.2 * 0.001 * 1.5);  // never more than the commanded rate times dt
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_GE(q(i), kin.config().chain.joints[static_cast<size_t>(i)].lower);
+    EXPECT_LE(q(i), kin.config().chain.joints[static_cast<size_t>(i)].upper);
+  }
+}
+
 TEST(Controller6, ReportsSingularityTelemetry) {
   Kin kin(merlin_config());
   Controller ctl(kin);
