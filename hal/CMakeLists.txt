@@ -4,7 +4,13 @@ add_library(ntrfc::hal ALIAS ntrfc_hal)
 target_include_directories(ntrfc_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntrfc_hal INTERFACE ntrfc::firmware)
 
-# The tick compiled under the firmware's flags, as a board would build it.
+# The tick and the in-process CAN bus compiled under the firmware's flags, as a board builds them.
 add_library(ntrfc_hal_check STATIC src/control_tick_check.cpp)
 target_link_libraries(ntrfc_hal_check PRIVATE ntrfc_hal)
 target_compile_options(ntrfc_hal_check PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+
+# Bus logs (candump, pcap): host and Linux-board code, on the C library.
+add_library(ntrfc_can_log STATIC src/can_log.cpp)
+add_library(ntrfc::can_log ALIAS ntrfc_can_log)
+target_link_libraries(ntrfc_can_log PUBLIC ntrfc_hal)
+target_compile_options(ntrfc_can_log PRIVATE -Wall -Wextra -Wshadow -Wconversion)

@@ -1,9 +1,11 @@
 // Instantiates the control tick for the 1P controller under the firmware's flags, so that a
 // warning or an exception/RTTI dependency in the tick fails the build here and not on a board.
+#include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 
 namespace ntrfc::hal {
 template class ControlTick<NtrfcController<float, IdentityKinematics<float, 1>>, float>;
 template class ControlTick<NtrfcController<double, IdentityKinematics<double, 1>>, double>;
+template class VirtualCanBus<64, 8, 8>;
 }  // namespace ntrfc::hal
