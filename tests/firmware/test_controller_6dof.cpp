@@ -259,6 +259,26 @@ TEST(Controller6, JointLimitsHoldWhileTheOtherJointsMove) {
   }
 }
 
+TEST(Controller6, InertialCompensationHasNoSpikeAtEnable) {
+  // Enabled while the operator already commands a rate: the first tick sees no acceleration, so
+  // a payload of 2 kg does not read as a 200 N jolt (0.1 m/s over 1 ms).
+  Kin::Config c = merlin_config();
+  c.payload_mass_kg = 2.0;
+  c.inertial_compensation = true;
+  c.gravity_B.setZero();
+  Kin kin(c);
+  Controller ctl(kin);
+  ASSERT_EQ(ctl.configure(params(kin)), ConfigStatus::kOk);
+  ASSERT_TRUE(ctl.reset(kMerlinNominal));
+  Twist<double> xdot = Twist<double>::Zero();
+  xdot(0) = 0.1;
+  Controller::Outputs out;
+  for (int k = 0; k < 3; ++k) {
+    ctl.step(inputs(kMerlinNominal, W::Zero(), xdot), out);
+    EXPECT_LT(out.F_M.norm(), 1e-9) << "tick " << k;
+  }
+}
+
 TEST(Controller6, ReportsSingularityTelemetry) {
   Kin kin(merlin_config());
   Controller ctl(kin);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include <Eigen/LU>
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 

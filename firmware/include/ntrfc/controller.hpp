@@ -117,6 +117,7 @@ class NtrfcController {
     theta_C_ = theta_A;
     xdot_cmd_prev_.setZero();
     accel_M_.setZero();
+    accel_primed_ = false;
     fma_.reset();
     kin_.reset();
     armed_ = true;
@@ -159,9 +160,12 @@ class NtrfcController {
     // The operator's commanded acceleration, for the optional inertial compensation next tick.
     // Not that of xdot_M: xdot_M depends on F_M, and feeding its derivative back into F_M is a
     // loop of gain m |K_F| / dt (10 for 1 kg, K_F = -0.01, 1 kHz), unstable above 1.
+    // The first tick after reset() has no previous command: no acceleration rather than a spike.
     const CartVec xdot_cmd = params_.law.rate_scale.cwiseProduct(in.xdot_C);
+    if (!accel_primed_) xdot_cmd_prev_ = xdot_cmd;
     accel_M_ = (xdot_cmd - xdot_cmd_prev_) / params_.dt_s;
     xdot_cmd_prev_ = xdot_cmd;
+    accel_primed_ = true;
 
     // Integrate, then clamp to the limits (widened to include theta_C itself, so a command
     // never jumps); the rate sent on is the one actually integrated.
@@ -208,6 +212,7 @@ class NtrfcController {
   JointVec theta_C_ = JointVec::Zero();
   CartVec xdot_cmd_prev_ = CartVec::Zero();
   CartVec accel_M_ = CartVec::Zero();
+  bool accel_primed_ = false;
   bool configured_ = false;
   bool armed_ = false;
 };

@@ -24,7 +24,6 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include "ntrfc/lu.hpp"
 #include "ntrfc/serial_chain.hpp"

@@ -30,10 +30,7 @@ struct Transform {
 
   Transform operator*(const Transform& b) const { return {R * b.R, R * b.p + p}; }
   Vec3<Scalar> operator*(const Vec3<Scalar>& x) const { return R * x + p; }
-  Transform inverse() const {
-    const Mat3<Scalar> Rt = R.transpose();
-    return {Rt, -(Rt * p)};
-  }
+  Transform inverse() const { return {R.transpose(), -(R.transpose() * p)}; }
   static Transform identity() { return {}; }
 };
 

@@ -212,10 +212,9 @@ Transform<Scalar> jacobian_base(const ChainModel<Scalar, N>& m, const Joints<Sca
 template <class Scalar, int N>
 Jacobian<Scalar, N> rotate_jacobian(const Mat3<Scalar>& R_B_X, const Jacobian<Scalar, N>& J_B) {
   Jacobian<Scalar, N> J_X;
-  const Mat3<Scalar> Rt = R_B_X.transpose();
   for (int c = 0; c < N; ++c) {
-    J_X.col(c).template head<3>().noalias() = Rt * J_B.col(c).template head<3>();
-    J_X.col(c).template tail<3>().noalias() = Rt * J_B.col(c).template tail<3>();
+    J_X.col(c).template head<3>().noalias() = R_B_X.transpose() * J_B.col(c).template head<3>();
+    J_X.col(c).template tail<3>().noalias() = R_B_X.transpose() * J_B.col(c).template tail<3>();
   }
   return J_X;
 }

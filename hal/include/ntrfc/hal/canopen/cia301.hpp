@@ -1,0 +1,160 @@
+// The CiA 301 (CANopen application layer) subset the board's master needs, as frame builders
+// and parsers: NMT, SYNC, PDOs, expedited SDO, heartbeat and EMCY. Pure functions on CanFrame,
+// no state and no allocation; the driver (next) sequences them. COB-IDs are the predefined
+// connection set: function code << 7 | node id.
+#pragma once
+
+#include <cstdint>
+
+#include "ntrfc/hal/can/frame.hpp"
+
+namespace ntrfc::hal::cia301 {
+
+constexpr std::uint32_t kNmt = 0x000;
+constexpr std::uint32_t kSync = 0x080;
+constexpr std::uint32_t kEmcyBase = 0x080;
+constexpr std::uint32_t kTpdo1Base = 0x180;
+constexpr std::uint32_t kRpdo1Base = 0x200;
+constexpr std::uint32_t kSdoTxBase = 0x580;  ///< server -> client (responses)
+constexpr std::uint32_t kSdoRxBase = 0x600;  ///< client -> server (requests)
+constexpr std::uint32_t kHeartbeatBase = 0x700;
+
+enum class NmtCommand : std::uint8_t {
+  kStart = 1,
+  kStop = 2,
+  kPreOperational = 128,
+  kResetNode = 129,
+  kResetCommunication = 130,
+};
+
+/// NMT state byte of a heartbeat (CiA 301 7.2.8.3.2.2).
+enum class NmtState : std::uint8_t {
+  kBootUp = 0x00,
+  kStopped = 0x04,
+  kOperational = 0x05,
+  kPreOperational = 0x7F,
+};
+
+inline void put_le(std::uint8_t* p, std::uint32_t v, int n) {
+  for (int i = 0; i < n; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+inline std::uint32_t get_le(const std::uint8_t* p, int n) {
+  std::uint32_t v = 0;
+  for (int i = n - 1; i >= 0; --i) v = (v << 8) | p[i];
+  return v;
+}
+
+/// NMT command to one node (node 0: all nodes).
+inline CanFrame nmt(NmtCommand cmd, std::uint8_t node) {
+  const std::uint8_t d[2] = {static_cast<std::uint8_t>(cmd), node};
+  return CanFrame::standard(kNmt, 2, d);
+}
+
+inline CanFrame sync_frame() { return CanFrame::standard(kSync, 0, nullptr); }
+
+/// RPDO1 of a CiA 402 drive in CSP: controlword 0x6040 (u16) then target position 0x607A (i32).
+inline CanFrame rpdo1_csp(std::uint8_t node, std::uint16_t controlword, std::int32_t target_counts) {
+  std::uint8_t d[6];
+  put_le(d, controlword, 2);
+  put_le(d + 2, static_cast<std::uint32_t>(target_counts), 4);
+  return CanFrame::standard(kRpdo1Base + node, 6, d);
+}
+
+/// TPDO1 of a CiA 402 drive: statusword 0x6041 (u16) then position actual 0x6064 (i32).
+struct Tpdo1 {
+  std::uint8_t node;
+  std::uint16_t statusword;
+  std::int32_t position_counts;
+};
+inline bool parse_tpdo1(const CanFrame& f, Tpdo1& out) {
+  const std::uint32_t id = f.identifier();
+  if (f.extended() || f.rtr() || id < kTpdo1Base + 1 || id > kTpdo1Base + 127 || f.len != 6) return false;
+  out.node = static_cast<std::uint8_t>(id - kTpdo1Base);
+  out.statusword = static_cast<std::uint16_t>(get_le(f.data.data(), 2));
+  out.position_counts = static_cast<std::int32_t>(get_le(f.data.data() + 2, 4));
+  return true;
+}
+
+/// Expedited SDO download (write) of 1, 2 or 4 bytes: command 0x2F, 0x2B, 0x23.
+inline CanFrame sdo_download(std::uint8_t node, std::uint16_t index, std::uint8_t subindex, std::uint32_t value,
+                             std::uint8_t size) {
+  std::uint8_t d[8] = {0};
+  d[0] = size == 1 ? 0x2F : size == 2 ? 0x2B : 0x23;
+  put_le(d + 1, index, 2);
+  d[3] = subindex;
+  put_le(d + 4, value, size == 1 ? 1 : size == 2 ? 2 : 4);
+  return CanFrame::standard(kSdoRxBase + node, 8, d);
+}
+
+/// SDO upload (read) request: command 0x40.
+inline CanFrame sdo_upload_request(std::uint8_t node, std::uint16_t index, std::uint8_t subindex) {
+  std::uint8_t d[8] = {0x40, 0, 0, 0, 0, 0, 0, 0};
+  put_le(d + 1, index, 2);
+  d[3] = subindex;
+  return CanFrame::standard(kSdoRxBase + node, 8, d);
+}
+
+enum class SdoReply : std::uint8_t { kNone, kDownloadOk, kUploadData, kAbort };
+struct SdoResponse {
+  SdoReply kind = SdoReply::kNone;
+  std::uint8_t node = 0;
+  std::uint16_t index = 0;
+  std::uint8_t subindex = 0;
+  std::uint32_t value = 0;  ///< upload data, or the abort code
+  std::uint8_t size = 0;    ///< upload data size (1..4) when indicated
+};
+
+/// Parses a server response (0x580 + node): 0x60 download confirmed, 0x4x expedited upload
+/// data, 0x80 abort with its 32-bit code.
+inline bool parse_sdo_response(const CanFrame& f, SdoResponse& r) {
+  const std::uint32_t id = f.identifier();
+  if (f.extended() || f.rtr() || id < kSdoTxBase + 1 || id > kSdoTxBase + 127 || f.len != 8) return false;
+  r = SdoResponse{};
+  r.node = static_cast<std::uint8_t>(id - kSdoTxBase);
+  r.index = static_cast<std::uint16_t>(get_le(f.data.data() + 1, 2));
+  r.subindex = f.data[3];
+  const std::uint8_t cmd = f.data[0];
+  if (cmd == 0x60) {
+    r.kind = SdoReply::kDownloadOk;
+  } else if (cmd == 0x80) {
+    r.kind = SdoReply::kAbort;
+    r.value = get_le(f.data.data() + 4, 4);
+  } else if ((cmd & 0xE0) == 0x40 && (cmd & 0x02)) {  // expedited upload response
+    r.kind = SdoReply::kUploadData;
+    r.size = (cmd & 0x01) ? static_cast<std::uint8_t>(4 - ((cmd >> 2) & 0x03)) : 4;
+    r.value = get_le(f.data.data() + 4, r.size);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// Heartbeat (0x700 + node): one byte, the NMT state.
+inline bool parse_heartbeat(const CanFrame& f, std::uint8_t& node, NmtState& state) {
+  const std::uint32_t id = f.identifier();
+  if (f.extended() || f.rtr() || id < kHeartbeatBase + 1 || id > kHeartbeatBase + 127 || f.len != 1) return false;
+  node = static_cast<std::uint8_t>(id - kHeartbeatBase);
+  state = static_cast<NmtState>(f.data[0] & 0x7F);
+  return true;
+}
+inline CanFrame heartbeat(std::uint8_t node, NmtState s) {
+  const std::uint8_t d[1] = {static_cast<std::uint8_t>(s)};
+  return CanFrame::standard(kHeartbeatBase + node, 1, d);
+}
+
+/// EMCY (0x080 + node): error code (u16), error register (u8), five manufacturer bytes.
+struct Emcy {
+  std::uint8_t node;
+  std::uint16_t error_code;
+  std::uint8_t error_register;
+};
+inline bool parse_emcy(const CanFrame& f, Emcy& e) {
+  const std::uint32_t id = f.identifier();
+  if (f.extended() || f.rtr() || id < kEmcyBase + 1 || id > kEmcyBase + 127 || f.len != 8) return false;
+  e.node = static_cast<std::uint8_t>(id - kEmcyBase);
+  e.error_code = static_cast<std::uint16_t>(get_le(f.data.data(), 2));
+  e.error_register = f.data[2];
+  return true;
+}
+
+}  // namespace ntrfc::hal::cia301
