@@ -48,3 +48,9 @@ endif()
 add_test(NAME cli_bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
                  ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
+
+# A capture of a CANopen bring-up, decoded by tshark as CANopen.
+add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
+target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log)
+add_test(NAME tshark_decodes_bringup
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
