@@ -14,3 +14,11 @@ add_library(ntrfc_can_log STATIC src/can_log.cpp)
 add_library(ntrfc::can_log ALIAS ntrfc_can_log)
 target_link_libraries(ntrfc_can_log PUBLIC ntrfc_hal)
 target_compile_options(ntrfc_can_log PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+
+# The Linux SocketCAN transport (Linux board and host).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  add_library(ntrfc_socketcan STATIC src/socketcan.cpp)
+  add_library(ntrfc::socketcan ALIAS ntrfc_socketcan)
+  target_link_libraries(ntrfc_socketcan PUBLIC ntrfc_hal)
+  target_compile_options(ntrfc_socketcan PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+endif()
