@@ -19,7 +19,7 @@ ntrfc_test(test_firmware
   firmware/test_numerics.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
-           hal/test_socketcan.cpp)
+           hal/test_socketcan.cpp hal/test_cia402_master.cpp)
 target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware).
@@ -52,6 +52,6 @@ add_test(NAME cli_bad_input
 
 # A capture of a CANopen bring-up, decoded by tshark as CANopen.
 add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
-target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log)
+target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
 add_test(NAME tshark_decodes_bringup
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)

@@ -3,6 +3,7 @@
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"
+#include "ntrfc/hal/canopen/cia402_master.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 
@@ -10,4 +11,5 @@ namespace ntrfc::hal {
 template class ControlTick<NtrfcController<float, IdentityKinematics<float, 1>>, float>;
 template class ControlTick<NtrfcController<double, IdentityKinematics<double, 1>>, double>;
 template class VirtualCanBus<64, 8, 8>;
+template class Cia402Master<6>;
 }  // namespace ntrfc::hal

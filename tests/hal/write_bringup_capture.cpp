@@ -1,14 +1,14 @@
-// Writes a CANopen bring-up of one CiA 402 drive (node 2) as the board's master will sequence
-// it, through the project's frame builders and pcap writer, for tshark to decode
+// Writes the CANopen bring-up of one CiA 402 drive (node 2), as the master sequences it against
+// the drive emulator on the in-process bus, to a pcap capture for tshark to decode
 // (tests/hal/tshark_decode.sh). Usage: write_bringup_capture FILE.pcap
 #include <cstdio>
 
 #include "ntrfc/hal/can/log.hpp"
-#include "ntrfc/hal/canopen/cia301.hpp"
-#include "ntrfc/hal/canopen/cia402.hpp"
+#include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/hal/canopen/cia402_master.hpp"
+#include "ntrfc/sim/cia402_drive_emulator.hpp"
 
 using namespace ntrfc::hal;
-using namespace ntrfc::hal::cia301;
 
 int main(int argc, char** argv) {
   if (argc != 2) {
@@ -21,34 +21,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", err.c_str());
     return 1;
   }
-  std::uint64_t t_ns = 1'000'000'000ull;
-  auto put = [&](CanFrame f) {
-    f.timestamp_ns = t_ns;
-    t_ns += 1'000'000ull;
-    return w.write(f);
-  };
-  auto reply = [](std::uint8_t node, std::uint8_t cmd, std::uint16_t index, std::uint8_t sub) {
-    CanFrame f;
-    f.id = kSdoTxBase + node;
-    f.len = 8;
-    f.data = {cmd, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8), sub, 0, 0, 0, 0};
-    return f;
-  };
-  const std::uint8_t node = 2;
-  bool ok = put(nmt(NmtCommand::kResetCommunication, node)) && put(heartbeat(node, NmtState::kBootUp)) &&
-            put(sdo_download(node, 0x6060, 0, 8, 1)) && put(reply(node, 0x60, 0x6060, 0)) &&  // CSP
-            put(sdo_download(node, 0x60C2, 1, 1, 1)) && put(reply(node, 0x60, 0x60C2, 1)) &&  // 1 ms
-            put(nmt(NmtCommand::kStart, node)) && put(heartbeat(node, NmtState::kOperational));
-  std::uint16_t cw = 0;
-  cia402::State s = cia402::State::kSwitchOnDisabled;
-  for (int k = 0; k < 3 && ok; ++k) {  // Shutdown, Switch on, Enable operation, one SYNC each
-    cw = cia402::next_command_to_enable(s, cw);
-    s = cia402::drive_transition(s, cw, 0, false);
-    CanFrame tpdo;
-    tpdo.id = kTpdo1Base + node;
-    tpdo.len = 6;
-    tpdo.data[0] = static_cast<std::uint8_t>(cia402::statusword_of(s));
-    ok = put(sync_frame()) && put(rpdo1_csp(node, cw, 0)) && put(tpdo);
+  VirtualCanBus<256, 4, 8> bus;
+  VirtualCanBus<256, 4, 8>::Endpoint master_ep, drive_ep;
+  bus.attach(master_ep);
+  bus.attach(drive_ep);
+  bus.set_tap([](void* ctx, const CanFrame& f) { static_cast<PcapWriter*>(ctx)->write(f); }, &w);
+  ntrfc::sim::Cia402DriveEmulator drive(drive_ep, 2);
+  Cia402Master<1> master(master_ep, {{{2, 1000.0}}}, Cia402MasterConfig{});
+  master.start();
+  bool enabled = false;
+  for (int k = 0; k < 200 && !enabled; ++k) {
+    bus.set_time_ns(1'000'000'000ull + 1'000'000ull * static_cast<unsigned>(k));
+    master.poll();
+    drive.poll();
+    if (master.phase() == MasterPhase::kConfigured) master.enable();
+    enabled = master.phase() == MasterPhase::kEnabled;
   }
-  return ok && s == cia402::State::kOperationEnabled ? 0 : 1;
+  return enabled ? 0 : 1;
 }
