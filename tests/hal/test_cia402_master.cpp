@@ -46,6 +46,15 @@ struct Rig {
     }
     return -1;
   }
+  /// Bring-up, a few cycles so that TPDOs report the positions, then enable.
+  void enable_all() {
+    master->start();
+    run_until(MasterPhase::kConfigured, 2000);
+    for (int k = 0; k < 5; ++k) tick();
+    master->enable();
+    run_until(MasterPhase::kEnabled, 100);
+    ASSERT_EQ(master->phase(), MasterPhase::kEnabled) << static_cast<int>(master->fault());
+  }
 };
 
 TEST(Cia402Master, BringsUpConfiguresAndEnablesWithoutMoving) {
@@ -76,12 +85,7 @@ TEST(Cia402Master, BringsUpConfiguresAndEnablesWithoutMoving) {
 
 TEST(Cia402Master, TargetsReachTheDrivesEverySync) {
   Rig r;
-  r.master->start();
-  r.run_until(MasterPhase::kConfigured, 2000);
-  for (int k = 0; k < 5; ++k) r.tick();
-  r.master->enable();
-  r.run_until(MasterPhase::kEnabled, 100);
-  ASSERT_EQ(r.master->phase(), MasterPhase::kEnabled);
+  r.enable_all();
   std::array<double, kN> targets{};
   for (int k = 0; k < 100; ++k) {
     for (int i = 0; i < kN; ++i) targets[static_cast<size_t>(i)] = 0.01 * (i + 1) + 1e-4 * k;
@@ -98,11 +102,7 @@ TEST(Cia402Master, TargetsReachTheDrivesEverySync) {
 
 TEST(Cia402Master, HeartbeatLossIsAFaultWithAQuickStop) {
   Rig r;
-  r.master->start();
-  r.run_until(MasterPhase::kConfigured, 2000);
-  for (int k = 0; k < 5; ++k) r.tick();
-  r.master->enable();
-  r.run_until(MasterPhase::kEnabled, 100);
+  r.enable_all();
   r.drives[3]->set_silent(true);
   const int k = r.run_until(MasterPhase::kFault, 1000);
   ASSERT_EQ(r.master->phase(), MasterPhase::kFault);
@@ -115,11 +115,7 @@ TEST(Cia402Master, HeartbeatLossIsAFaultWithAQuickStop) {
 
 TEST(Cia402Master, EmcyIsAFault) {
   Rig r;
-  r.master->start();
-  r.run_until(MasterPhase::kConfigured, 2000);
-  for (int k = 0; k < 5; ++k) r.tick();
-  r.master->enable();
-  r.run_until(MasterPhase::kEnabled, 100);
+  r.enable_all();
   r.drives[1]->inject_fault(0x2310);  // over-current
   r.run_until(MasterPhase::kFault, 10);
   EXPECT_EQ(r.master->fault(), MasterFault::kEmcy);
