@@ -1,5 +1,6 @@
 // Instantiates the control tick for the 1P controller under the firmware's flags, so that a
 // warning or an exception/RTTI dependency in the tick fails the build here and not on a board.
+#include "ntrfc/hal/ati/netcan_oem.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"

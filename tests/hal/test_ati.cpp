@@ -1,0 +1,88 @@
+// The ATI Net CAN OEM layouts pinned by golden frames (candump notation).
+#include "ntrfc/hal/ati/netcan_oem.hpp"
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+
+#include "ntrfc/hal/can/log.hpp"
+
+namespace {
+
+using namespace ntrfc::hal;
+
+std::string cd(const CanFrame& f) {
+  const std::string s = format_candump(f, "can0");
+  return s.substr(s.find("can0 ") + 5);
+}
+CanFrame parse(const std::string& text) {
+  CanFrame f;
+  std::string iface, err;
+  EXPECT_TRUE(parse_candump("(0.0) can0 " + text, f, iface, err)) << err;
+  return f;
+}
+
+TEST(AtiNetCanOem, IdentifiersAreBaseShiftedByFourOrOpcode) {
+  EXPECT_EQ(ati::identifier(0x01, ati::kReadSgA), 0x010u);
+  EXPECT_EQ(ati::identifier(0x7F, ati::kReset), 0x7FCu);  // the largest base id still fits 11 bits
+  EXPECT_EQ(cd(ati::request(0x0A, ati::kReadSgA)), "0A0#");
+  EXPECT_EQ(cd(ati::request(0x0A, ati::kReadMatrixRowA, 3)), "0A2#03");
+  EXPECT_EQ(cd(ati::request(0x0A, ati::kSetActiveCalibration, 1)), "0A6#01");
+  EXPECT_EQ(ati::opcode_of(ati::request(0x0A, ati::kReadCountsPerUnit), 0x0A), 0x7);
+  EXPECT_EQ(ati::opcode_of(ati::request(0x0A, ati::kReadCountsPerUnit), 0x0B), -1);
+}
+
+TEST(AtiNetCanOem, StrainGaugeFramesAreBigEndianInTheDocumentedOrder) {
+  ati::StrainGauges s;
+  s.status = 0x8001;
+  s.sg = {0x0102, -2, 0x0304, 0x7FFF, -32768, 0x0506};
+  CanFrame a, b;
+  ati::sg_frames(0x0A, s, a, b);
+  EXPECT_EQ(cd(a), "0A0#8001010203048000");  // status, SG0, SG2, SG4
+  EXPECT_EQ(cd(b), "0A1#FFFE7FFF0506");      // SG1, SG3, SG5
+}
+
+TEST(AtiNetCanOem, AssemblerNeedsAThenB) {
+  ati::SgAssembler as(0x0A);
+  EXPECT_TRUE(as.feed(parse("0A1#FFFE7FFF0506")));  // ours, but B before A: no reading
+  EXPECT_EQ(as.count(), 0u);
+  EXPECT_FALSE(as.feed(parse("181#0000000000")));  // not from the sensor
+  EXPECT_TRUE(as.feed(parse("0A0#8001010203048000")));
+  EXPECT_TRUE(as.feed(parse("0A1#FFFE7FFF0506")));
+  ASSERT_EQ(as.count(), 1u);
+  const ati::StrainGauges& r = as.last();
+  EXPECT_EQ(r.status, 0x8001);
+  EXPECT_TRUE(r.status & ati::kStatusAnyError);
+  const std::array<std::int16_t, 6> want = {0x0102, -2, 0x0304, 0x7FFF, -32768, 0x0506};
+  EXPECT_EQ(r.sg, want);
+}
+
+TEST(AtiNetCanOem, MatrixRowsAndCountsAreBigEndian) {
+  std::array<CanFrame, 3> rows;
+  ati::matrix_row_frames(0x0A, {1.0f, 2.0f, -1.0f, 0.5f, 0.0f, -2.0f}, rows);
+  EXPECT_EQ(cd(rows[0]), "0A2#3F80000040000000");
+  EXPECT_EQ(cd(rows[1]), "0A3#BF8000003F000000");
+  EXPECT_EQ(cd(rows[2]), "0A4#00000000C0000000");
+  std::uint32_t cpf = 0, cpt = 0;
+  ASSERT_TRUE(ati::parse_counts_per_unit(parse("0A7#000F4240000003E8"), 0x0A, cpf, cpt));
+  EXPECT_EQ(cpf, 1000000u);
+  EXPECT_EQ(cpt, 1000u);
+}
+
+TEST(AtiNetCanOem, HostAppliesCalibrationCountsAndBias) {
+  ati::Calibration cal;
+  for (int i = 0; i < 6; ++i) cal.matrix[static_cast<size_t>(i)][static_cast<size_t>(i)] = 2.0f;
+  cal.matrix[0][1] = 1.0f;  // cross-coupling of gauge 1 into Fx
+  cal.counts_per_force = 10;
+  cal.counts_per_torque = 100;
+  ati::StrainGauges s;
+  s.sg = {110, 20, 30, 40, 50, 60};
+  const std::array<std::int32_t, 6> bias = {10, 0, 0, 0, 0, 0};
+  Eigen::Matrix<double, 6, 1> w;
+  cal.apply(s, bias, w);
+  EXPECT_DOUBLE_EQ(w(0), (2.0 * 100 + 1.0 * 20) / 10);  // 22 N
+  EXPECT_DOUBLE_EQ(w(1), 2.0 * 20 / 10);
+  EXPECT_DOUBLE_EQ(w(3), 2.0 * 40 / 100);
+  EXPECT_DOUBLE_EQ(w(5), 2.0 * 60 / 100);
+}
+
+}  // namespace
