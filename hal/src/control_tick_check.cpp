@@ -1,5 +1,6 @@
 // Instantiates the control tick for the 1P controller under the firmware's flags, so that a
 // warning or an exception/RTTI dependency in the tick fails the build here and not on a board.
+#include "ntrfc/hal/ati/ati_ft_sensor.hpp"
 #include "ntrfc/hal/ati/netcan_oem.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
@@ -13,4 +14,6 @@ template class ControlTick<NtrfcController<float, IdentityKinematics<float, 1>>,
 template class ControlTick<NtrfcController<double, IdentityKinematics<double, 1>>, double>;
 template class VirtualCanBus<64, 8, 8>;
 template class Cia402Master<6>;
+template class AtiForceTorqueSensor<float>;
+template class AtiForceTorqueSensor<double>;
 }  // namespace ntrfc::hal

@@ -86,3 +86,101 @@ TEST(AtiNetCanOem, HostAppliesCalibrationCountsAndBias) {
 }
 
 }  // namespace
+
+// The sensor device against the emulated board on the in-process bus.
+#include <cmath>
+
+#include "ntrfc/hal/ati/ati_ft_sensor.hpp"
+#include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/sim/ati_ft_emulator.hpp"
+
+namespace {
+
+using ntrfc::hal::AtiForceTorqueSensor;
+using ntrfc::hal::DeviceStatus;
+using W = Eigen::Matrix<double, 6, 1>;
+
+ati::Calibration mini45_like() {
+  // A well-conditioned, cross-coupled matrix; SI units with 1 count = 1/16 N, 1/1000 N m.
+  ati::Calibration c;
+  const float m[6][6] = {{0.9f, 0.05f, -0.02f, 0.01f, 0.0f, 0.03f}, {0.04f, 1.1f, 0.02f, 0.0f, -0.01f, 0.0f},
+                         {0.0f, -0.03f, 0.8f, 0.02f, 0.01f, 0.0f},  {0.01f, 0.0f, 0.0f, 1.2f, 0.05f, -0.02f},
+                         {0.0f, 0.02f, -0.01f, 0.03f, 0.95f, 0.0f}, {0.02f, 0.0f, 0.01f, 0.0f, -0.04f, 1.05f}};
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 6; ++k) c.matrix[static_cast<size_t>(r)][static_cast<size_t>(k)] = m[r][k];
+  c.counts_per_force = 16;
+  c.counts_per_torque = 1000;
+  return c;
+}
+
+struct FtRig {
+  VirtualCanBus<64, 4, 4> bus;
+  VirtualCanBus<64, 4, 4>::Endpoint host, board;
+  ntrfc::sim::AtiFtEmulator emu{board, 0x0A, mini45_like()};
+  AtiForceTorqueSensor<double> sensor{host, 0x0A, mini45_like()};
+  FtRig() {
+    bus.attach(host);
+    bus.attach(board);
+  }
+  DeviceStatus tick(W& out) {
+    emu.poll();
+    Eigen::Matrix<double, 6, 1> w;
+    const DeviceStatus s = sensor.read_wrench(w);
+    out = w;
+    return s;
+  }
+};
+
+TEST(AtiSensor, ReadsTheWrenchThroughTheCalibration) {
+  FtRig r;
+  ASSERT_TRUE(r.sensor.configure());
+  W applied;
+  applied << 12.5, -7.0, 30.0, 0.8, -1.2, 0.3;
+  r.emu.set_wrench(applied);
+  W got;
+  ASSERT_EQ(r.tick(got), DeviceStatus::kOk);
+  // Quantisation: half a count through C^-1 and back, per axis.
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(got(i), applied(i), 0.1);
+  for (int i = 3; i < 6; ++i) EXPECT_NEAR(got(i), applied(i), 0.002);
+  EXPECT_EQ(r.sensor.sample_counter(), 1u);
+}
+
+TEST(AtiSensor, TareRemovesTheOffsetOnTheHost) {
+  FtRig r;
+  r.sensor.configure();
+  W offset;
+  offset << 300, -200, 150, 80, -60, 40;  // gauge offsets of an unloaded sensor
+  r.emu.set_offset(offset);
+  W got;
+  r.tick(got);
+  EXPECT_GT(got.head<3>().norm(), 10.0);  // the offset reads as a large force
+  r.sensor.tare();
+  r.tick(got);
+  EXPECT_LT(got.norm(), 1e-9);
+  W applied = W::Zero();
+  applied(2) = -20;
+  r.emu.set_wrench(applied);
+  r.tick(got);
+  EXPECT_NEAR(got(2), -20, 0.1);
+}
+
+TEST(AtiSensor, SilenceBecomesStaleAndSaturationAFault) {
+  FtRig r;
+  r.sensor.configure();
+  W got;
+  ASSERT_EQ(r.tick(got), DeviceStatus::kOk);
+  r.emu.set_silent(true);
+  EXPECT_EQ(r.tick(got), DeviceStatus::kOk);     // 1 tick without a new sample: tolerated
+  EXPECT_EQ(r.tick(got), DeviceStatus::kOk);     // 2
+  EXPECT_EQ(r.tick(got), DeviceStatus::kStale);  // 3 > stale_ticks
+  r.emu.set_silent(false);
+  r.tick(got);
+  EXPECT_EQ(r.tick(got), DeviceStatus::kOk);
+  W huge = W::Zero();
+  huge(0) = 5000;  // 80,000 counts: beyond int16
+  r.emu.set_wrench(huge);
+  EXPECT_EQ(r.tick(got), DeviceStatus::kFault);
+  EXPECT_TRUE(r.sensor.status() & ati::kStatusAnyError);
+}
+
+}  // namespace

@@ -1,0 +1,62 @@
+// The ForceTorqueSensor HAL device for an ATI Net CAN OEM board on its own CanBus endpoint
+// (a socket filtered to the board's base id on the Linux board). Each read_wrench() consumes the
+// responses that arrived since the last tick, converts the newest complete reading and sends
+// the next READ_SG request: the wrench is one control period old, and a reading that does not
+// arrive makes the sensor stale after `stale_ticks` ticks. The calibration (matrix and counts)
+// comes from the board configuration (ATI ships it with the sensor); the bias is taken on the
+// host (tare), as ATI recommends.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "ntrfc/hal/ati/netcan_oem.hpp"
+#include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/hal/devices.hpp"
+
+namespace ntrfc::hal {
+
+template <class Scalar>
+class AtiForceTorqueSensor final : public ForceTorqueSensor<Scalar, 6> {
+ public:
+  AtiForceTorqueSensor(CanBus& bus, std::uint8_t base_id, const ati::Calibration& cal, std::uint16_t stale_ticks = 2)
+      : bus_(bus), base_(base_id), cal_(cal), stale_ticks_(stale_ticks), as_(base_id) {}
+
+  /// Sends the first request, so that the first tick has a reading.
+  bool configure() override { return bus_.send(ati::request(base_, ati::kReadSgA)); }
+
+  DeviceStatus read_wrench(Cartesian<Scalar, 6>& F_S) override {
+    CanFrame f;
+    for (int guard = 0; guard < 64 && bus_.receive(f); ++guard) as_.feed(f);
+    const bool fresh = as_.count() != last_count_;
+    last_count_ = as_.count();
+    stale_ = fresh ? 0 : static_cast<std::uint16_t>(stale_ + (stale_ < 0xFFFF ? 1 : 0));
+    bus_.send(ati::request(base_, ati::kReadSgA));
+    if (as_.count() == 0) return DeviceStatus::kStale;
+    if (tare_pending_) {
+      for (int i = 0; i < 6; ++i) bias_[static_cast<size_t>(i)] = as_.last().sg[static_cast<size_t>(i)];
+      tare_pending_ = false;
+    }
+    cal_.apply(as_.last(), bias_, F_S);
+    if (as_.last().status & ati::kStatusAnyError) return DeviceStatus::kFault;
+    return stale_ > stale_ticks_ ? DeviceStatus::kStale : DeviceStatus::kOk;
+  }
+
+  /// Take the next reading as the zero (host-side bias).
+  void tare() { tare_pending_ = true; }
+  std::uint32_t sample_counter() const { return as_.count(); }
+  std::uint16_t status() const { return as_.last().status; }
+
+ private:
+  CanBus& bus_;
+  std::uint8_t base_;
+  ati::Calibration cal_;
+  std::uint16_t stale_ticks_;
+  ati::SgAssembler as_;
+  std::array<std::int32_t, 6> bias_{};
+  std::uint32_t last_count_ = 0;
+  std::uint16_t stale_ = 0;
+  bool tare_pending_ = false;
+};
+
+}  // namespace ntrfc::hal
