@@ -7,6 +7,7 @@
 #include "ntrfc/hal/canopen/cia402.hpp"
 #include "ntrfc/hal/canopen/cia402_master.hpp"
 #include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 
 namespace ntrfc::hal {
@@ -16,4 +17,6 @@ template class VirtualCanBus<64, 8, 8>;
 template class Cia402Master<6>;
 template class AtiForceTorqueSensor<float>;
 template class AtiForceTorqueSensor<double>;
+template class master_link::MasterLinkDevice<float>;
+template class master_link::MasterLinkDevice<double>;
 }  // namespace ntrfc::hal

@@ -1,0 +1,132 @@
+// The master link: the project's own small CAN protocol between the operator's station (the
+// PHANToM-like master) and the board. Documented in docs/protocols.md ("Master link").
+//
+//   station -> board, every station cycle (>= 500 Hz):
+//     base+0 RATE_LIN  vx, vy, vz  i16 LE, 1e-4 m/s per count    seq u8   crc8
+//     base+1 RATE_ANG  wx, wy, wz  i16 LE, 1e-4 rad/s per count  seq u8   crc8   (same seq)
+//   board -> station, every control tick (force reflection, optional):
+//     base+2 REFLECT_F fx, fy, fz  i16 LE, 0.01 N per count      seq u8   crc8
+//   crc8 = CRC-8/SMBUS (poly 0x07, init 0) over the identifier's low byte and bytes 0..6.
+//
+// A command counts when both halves with the same sequence number and good checksums have
+// arrived, and the sequence number differs from the last accepted one. No new command for
+// `timeout_ticks` control ticks is a lost link (kFault): the supervisor then ramps the rate to 0.
+#pragma once
+
+#include <cstdint>
+
+#include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/hal/devices.hpp"
+
+namespace ntrfc::hal::master_link {
+
+constexpr double kRateLsb = 1e-4;   ///< m/s or rad/s per count
+constexpr double kForceLsb = 1e-2;  ///< N per count
+
+constexpr std::uint8_t crc8(const std::uint8_t* p, int n, std::uint8_t crc = 0) {
+  for (int i = 0; i < n; ++i) {
+    crc = static_cast<std::uint8_t>(crc ^ p[i]);
+    for (int b = 0; b < 8; ++b) crc = static_cast<std::uint8_t>(crc & 0x80 ? (crc << 1) ^ 0x07 : crc << 1);
+  }
+  return crc;
+}
+
+inline std::int16_t to_counts(double v, double lsb, bool& clipped) {
+  double c = v / lsb;
+  c = c < 0 ? c - 0.5 : c + 0.5;
+  if (c > 32767) { clipped = true; return 32767; }
+  if (c < -32768) { clipped = true; return -32768; }
+  return static_cast<std::int16_t>(c);
+}
+
+/// Three values, a sequence number and the checksum, in one frame.
+inline CanFrame encode3(std::uint32_t id, const double v[3], double lsb, std::uint8_t seq) {
+  std::uint8_t d[8];
+  bool clipped = false;
+  for (int i = 0; i < 3; ++i) {
+    const std::uint16_t u = static_cast<std::uint16_t>(to_counts(v[i], lsb, clipped));
+    d[2 * i] = static_cast<std::uint8_t>(u);
+    d[2 * i + 1] = static_cast<std::uint8_t>(u >> 8);
+  }
+  d[6] = seq;
+  const std::uint8_t idb = static_cast<std::uint8_t>(id);
+  d[7] = crc8(d, 7, crc8(&idb, 1));
+  return CanFrame::standard(id, 8, d);
+}
+
+/// Checks the checksum; on success fills v and seq.
+inline bool decode3(const CanFrame& f, double lsb, double v[3], std::uint8_t& seq) {
+  if (f.len != 8 || f.extended() || f.rtr() || f.error()) return false;
+  const std::uint8_t idb = static_cast<std::uint8_t>(f.identifier());
+  if (crc8(f.data.data(), 7, crc8(&idb, 1)) != f.data[7]) return false;
+  for (int i = 0; i < 3; ++i) {
+    const std::uint16_t u = static_cast<std::uint16_t>(f.data[2 * i] | (f.data[2 * i + 1] << 8));
+    v[i] = static_cast<std::int16_t>(u) * lsb;
+  }
+  seq = f.data[6];
+  return true;
+}
+
+/// The board side: a MasterDevice reading rate commands, sending force reflection.
+template <class Scalar>
+class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
+ public:
+  MasterLinkDevice(CanBus& bus, std::uint32_t base_id, std::uint16_t timeout_ticks = 20)
+      : bus_(bus), base_(base_id), timeout_(timeout_ticks) {}
+
+  DeviceStatus read_rate(Cartesian<Scalar, 6>& xdot_C) override {
+    CanFrame f;
+    for (int guard = 0; guard < 64 && bus_.receive(f); ++guard) {
+      const std::uint32_t id = f.identifier();
+      double v[3];
+      std::uint8_t seq;
+      if ((id == base_ || id == base_ + 1) && decode3(f, kRateLsb, v, seq)) {
+        const int half = id == base_ ? 0 : 1;
+        for (int i = 0; i < 3; ++i) pending_[3 * half + i] = v[i];
+        seq_[half] = seq;
+        have_[half] = true;
+        if (have_[0] && have_[1] && seq_[0] == seq_[1]) {
+          if (!accepted_any_ || seq_[0] != last_seq_) {
+            for (int i = 0; i < 6; ++i) rate_[i] = pending_[i];
+            last_seq_ = seq_[0];
+            accepted_any_ = true;
+            since_ = 0;
+            ++commands_;
+          }
+          have_[0] = have_[1] = false;
+        }
+      } else if (id == base_ || id == base_ + 1) {
+        ++bad_frames_;
+      }
+    }
+    if (since_ < 0xFFFF) ++since_;
+    for (int i = 0; i < 6; ++i) xdot_C(i) = static_cast<Scalar>(rate_[i]);
+    if (!accepted_any_) return DeviceStatus::kStale;
+    return since_ > timeout_ ? DeviceStatus::kFault : DeviceStatus::kOk;
+  }
+
+  /// Force reflection to the station: the contact force (N) the operator's hand should feel.
+  bool write_reflection(const Cartesian<Scalar, 6>& F) {
+    const double f[3] = {static_cast<double>(F(0)), static_cast<double>(F(1)), static_cast<double>(F(2))};
+    return bus_.send(encode3(base_ + 2, f, kForceLsb, reflect_seq_++));
+  }
+
+  std::uint32_t commands() const { return commands_; }
+  std::uint32_t bad_frames() const { return bad_frames_; }
+
+ private:
+  CanBus& bus_;
+  std::uint32_t base_;
+  std::uint16_t timeout_;
+  double pending_[6] = {0, 0, 0, 0, 0, 0};
+  double rate_[6] = {0, 0, 0, 0, 0, 0};
+  std::uint8_t seq_[2] = {0, 0};
+  bool have_[2] = {false, false};
+  std::uint8_t last_seq_ = 0;
+  bool accepted_any_ = false;
+  std::uint16_t since_ = 0;
+  std::uint32_t commands_ = 0, bad_frames_ = 0;
+  std::uint8_t reflect_seq_ = 0;
+};
+
+}  // namespace ntrfc::hal::master_link
