@@ -4,22 +4,15 @@
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "../support/candump_text.hpp"
 #include "ntrfc/hal/can/log.hpp"
 
 namespace {
 
 using namespace ntrfc::hal;
+using ntrfc::test::cd;
+using ntrfc::test::frame_of;
 
-std::string cd(const CanFrame& f) {
-  const std::string s = format_candump(f, "can0");
-  return s.substr(s.find("can0 ") + 5);
-}
-CanFrame parse(const std::string& text) {
-  CanFrame f;
-  std::string iface, err;
-  EXPECT_TRUE(parse_candump("(0.0) can0 " + text, f, iface, err)) << err;
-  return f;
-}
 
 TEST(AtiNetCanOem, IdentifiersAreBaseShiftedByFourOrOpcode) {
   EXPECT_EQ(ati::identifier(0x01, ati::kReadSgA), 0x010u);
@@ -43,11 +36,11 @@ TEST(AtiNetCanOem, StrainGaugeFramesAreBigEndianInTheDocumentedOrder) {
 
 TEST(AtiNetCanOem, AssemblerNeedsAThenB) {
   ati::SgAssembler as(0x0A);
-  EXPECT_TRUE(as.feed(parse("0A1#FFFE7FFF0506")));  // ours, but B before A: no reading
+  EXPECT_TRUE(as.feed(frame_of("0A1#FFFE7FFF0506")));  // ours, but B before A: no reading
   EXPECT_EQ(as.count(), 0u);
-  EXPECT_FALSE(as.feed(parse("181#0000000000")));  // not from the sensor
-  EXPECT_TRUE(as.feed(parse("0A0#8001010203048000")));
-  EXPECT_TRUE(as.feed(parse("0A1#FFFE7FFF0506")));
+  EXPECT_FALSE(as.feed(frame_of("181#0000000000")));  // not from the sensor
+  EXPECT_TRUE(as.feed(frame_of("0A0#8001010203048000")));
+  EXPECT_TRUE(as.feed(frame_of("0A1#FFFE7FFF0506")));
   ASSERT_EQ(as.count(), 1u);
   const ati::StrainGauges& r = as.last();
   EXPECT_EQ(r.status, 0x8001);
@@ -63,7 +56,7 @@ TEST(AtiNetCanOem, MatrixRowsAndCountsAreBigEndian) {
   EXPECT_EQ(cd(rows[1]), "0A3#BF8000003F000000");
   EXPECT_EQ(cd(rows[2]), "0A4#00000000C0000000");
   std::uint32_t cpf = 0, cpt = 0;
-  ASSERT_TRUE(ati::parse_counts_per_unit(parse("0A7#000F4240000003E8"), 0x0A, cpf, cpt));
+  ASSERT_TRUE(ati::parse_counts_per_unit(frame_of("0A7#000F4240000003E8"), 0x0A, cpf, cpt));
   EXPECT_EQ(cpf, 1000000u);
   EXPECT_EQ(cpt, 1000u);
 }

@@ -6,23 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/candump_text.hpp"
 #include "ntrfc/hal/can/log.hpp"
 
 namespace {
 
 using namespace ntrfc::hal;
+using ntrfc::test::cd;
+using ntrfc::test::frame_of;
 using namespace ntrfc::hal::cia301;
 
-std::string cd(const CanFrame& f) {
-  const std::string s = format_candump(f, "can0");
-  return s.substr(s.find("can0 ") + 5);
-}
-CanFrame parse(const std::string& text) {
-  CanFrame f;
-  std::string iface, err;
-  EXPECT_TRUE(parse_candump("(0.0) can0 " + text, f, iface, err)) << err;
-  return f;
-}
 
 TEST(Cia301, BuildersMatchGoldenFrames) {
   EXPECT_EQ(cd(nmt(NmtCommand::kStart, 5)), "000#0105");
@@ -40,42 +33,42 @@ TEST(Cia301, BuildersMatchGoldenFrames) {
 
 TEST(Cia301, ParsersReadGoldenFrames) {
   Tpdo1 t{};
-  ASSERT_TRUE(parse_tpdo1(parse("183#271610270000"), t));
+  ASSERT_TRUE(parse_tpdo1(frame_of("183#271610270000"), t));
   EXPECT_EQ(t.node, 3);
   EXPECT_EQ(t.statusword, 0x1627);
   EXPECT_EQ(t.position_counts, 10000);
-  ASSERT_TRUE(parse_tpdo1(parse("181#3706F0D8FFFF"), t));
+  ASSERT_TRUE(parse_tpdo1(frame_of("181#3706F0D8FFFF"), t));
   EXPECT_EQ(t.position_counts, -10000);
 
   SdoResponse r;
-  ASSERT_TRUE(parse_sdo_response(parse("582#6060600000000000"), r));
+  ASSERT_TRUE(parse_sdo_response(frame_of("582#6060600000000000"), r));
   EXPECT_EQ(r.kind, SdoReply::kDownloadOk);
   EXPECT_EQ(r.node, 2);
   EXPECT_EQ(r.index, 0x6060);
-  ASSERT_TRUE(parse_sdo_response(parse("582#8060600011000906"), r));
+  ASSERT_TRUE(parse_sdo_response(frame_of("582#8060600011000906"), r));
   EXPECT_EQ(r.kind, SdoReply::kAbort);
   EXPECT_EQ(r.value, 0x06090011u);  // sub-index does not exist
-  ASSERT_TRUE(parse_sdo_response(parse("582#4B41600027060000"), r));
+  ASSERT_TRUE(parse_sdo_response(frame_of("582#4B41600027060000"), r));
   EXPECT_EQ(r.kind, SdoReply::kUploadData);
   EXPECT_EQ(r.size, 2);
   EXPECT_EQ(r.value, 0x0627u);
-  ASSERT_TRUE(parse_sdo_response(parse("582#4F61600008000000"), r));
+  ASSERT_TRUE(parse_sdo_response(frame_of("582#4F61600008000000"), r));
   EXPECT_EQ(r.size, 1);
   EXPECT_EQ(r.value, 8u);
-  ASSERT_TRUE(parse_sdo_response(parse("582#4364600040E20100"), r));
+  ASSERT_TRUE(parse_sdo_response(frame_of("582#4364600040E20100"), r));
   EXPECT_EQ(r.size, 4);
   EXPECT_EQ(r.value, 123456u);
 
   std::uint8_t node = 0;
   NmtState st{};
-  ASSERT_TRUE(parse_heartbeat(parse("705#7F"), node, st));
+  ASSERT_TRUE(parse_heartbeat(frame_of("705#7F"), node, st));
   EXPECT_EQ(node, 5);
   EXPECT_EQ(st, NmtState::kPreOperational);
-  ASSERT_TRUE(parse_heartbeat(parse("70A#00"), node, st));
+  ASSERT_TRUE(parse_heartbeat(frame_of("70A#00"), node, st));
   EXPECT_EQ(st, NmtState::kBootUp);
 
   Emcy e{};
-  ASSERT_TRUE(parse_emcy(parse("085#1023010000000000"), e));
+  ASSERT_TRUE(parse_emcy(frame_of("085#1023010000000000"), e));
   EXPECT_EQ(e.node, 5);
   EXPECT_EQ(e.error_code, 0x2310);  // continuous over-current
   EXPECT_EQ(e.error_register, 0x01);
@@ -87,12 +80,12 @@ TEST(Cia301, ParsersRejectOtherFrames) {
   Emcy e{};
   std::uint8_t node;
   NmtState st;
-  EXPECT_FALSE(parse_tpdo1(parse("203#0F00E8030000"), t));    // an RPDO, not a TPDO
-  EXPECT_FALSE(parse_tpdo1(parse("183#2716"), t));            // short
-  EXPECT_FALSE(parse_sdo_response(parse("602#6060600000000000"), r));  // a request id
-  EXPECT_FALSE(parse_sdo_response(parse("582#2060600000000000"), r));  // not a response command
-  EXPECT_FALSE(parse_heartbeat(parse("700#05"), node, st));   // node 0 does not exist
-  EXPECT_FALSE(parse_emcy(parse("080#"), e));                 // SYNC shares the function code
+  EXPECT_FALSE(parse_tpdo1(frame_of("203#0F00E8030000"), t));    // an RPDO, not a TPDO
+  EXPECT_FALSE(parse_tpdo1(frame_of("183#2716"), t));            // short
+  EXPECT_FALSE(parse_sdo_response(frame_of("602#6060600000000000"), r));  // a request id
+  EXPECT_FALSE(parse_sdo_response(frame_of("582#2060600000000000"), r));  // not a response command
+  EXPECT_FALSE(parse_heartbeat(frame_of("700#05"), node, st));   // node 0 does not exist
+  EXPECT_FALSE(parse_emcy(frame_of("080#"), e));                 // SYNC shares the function code
 }
 
 }  // namespace

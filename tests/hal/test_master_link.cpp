@@ -4,19 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/candump_text.hpp"
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 
 namespace {
 
 using namespace ntrfc::hal;
+using ntrfc::test::cd;
 using namespace ntrfc::hal::master_link;
 using ntrfc::Cartesian;
 
-std::string cd(const CanFrame& f) {
-  const std::string s = format_candump(f, "can0");
-  return s.substr(s.find("can0 ") + 5);
-}
 
 TEST(MasterLink, Crc8IsSmbus) {
   const std::uint8_t check[9] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
