@@ -33,12 +33,8 @@ struct IdentityKinematics {
 
   /// thetadot = J^-1 xdot_M with J = 1, the whole vector scaled down to respect the rate limits.
   bool joint_rates(const CartVec& xdot_M, const JointVec& thetadot_max, JointVec& thetadot) const {
-    Scalar scale = Scalar(1);
-    for (int i = 0; i < N; ++i) {
-      const Scalar a = xdot_M(i) < Scalar(0) ? -xdot_M(i) : xdot_M(i);
-      if (a * scale > thetadot_max(i)) scale = thetadot_max(i) / a;
-    }
-    thetadot = xdot_M * scale;
+    thetadot = xdot_M;
+    scale_to_rate_limits<Scalar, N>(thetadot, thetadot_max);
     return true;
   }
 

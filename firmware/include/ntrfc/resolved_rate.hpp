@@ -99,14 +99,7 @@ class ResolvedRate {
 
  private:
   bool finish(const Joints<Scalar, N>& max_rate, Joints<Scalar, N>& thetadot) {
-    // Joint-rate limits: scale the whole vector.
-    Scalar scale = Scalar(1);
-    for (int i = 0; i < N; ++i) {
-      const Scalar a = std::abs(thetadot(i));
-      if (a * scale > max_rate(i)) scale = max_rate(i) / a;
-    }
-    thetadot *= scale;
-    tel_.rate_scale = scale;
+    tel_.rate_scale = scale_to_rate_limits<Scalar, N>(thetadot, max_rate);
     return all_finite(thetadot);
   }
 

@@ -39,4 +39,17 @@ bool all_finite(const Eigen::MatrixBase<Derived>& v) {
   return true;
 }
 
+/// Scales the whole joint-rate vector down, if needed, so that no joint exceeds its limit (the
+/// direction, hence the Cartesian direction, is kept). Returns the factor applied (1: none).
+template <class Scalar, int N>
+Scalar scale_to_rate_limits(Vec<Scalar, N>& thetadot, const Vec<Scalar, N>& thetadot_max) {
+  Scalar scale = Scalar(1);
+  for (int i = 0; i < N; ++i) {
+    const Scalar a = thetadot(i) < Scalar(0) ? -thetadot(i) : thetadot(i);
+    if (a * scale > thetadot_max(i)) scale = thetadot_max(i) / a;
+  }
+  thetadot *= scale;
+  return scale;
+}
+
 }  // namespace ntrfc

@@ -44,6 +44,14 @@ inline std::uint32_t get_le(const std::uint8_t* p, int n) {
   return v;
 }
 
+/// The node id of a frame of the service at `base` (base + 1..127, standard data frame of
+/// exactly `len` bytes), or 0 if the frame is not one.
+inline std::uint8_t node_of(const CanFrame& f, std::uint32_t base, std::uint8_t len) {
+  const std::uint32_t id = f.identifier();
+  if (f.extended() || f.rtr() || f.error() || id < base + 1 || id > base + 127 || f.len != len) return 0;
+  return static_cast<std::uint8_t>(id - base);
+}
+
 /// NMT command to one node (node 0: all nodes).
 inline CanFrame nmt(NmtCommand cmd, std::uint8_t node) {
   const std::uint8_t d[2] = {static_cast<std::uint8_t>(cmd), node};
@@ -67,9 +75,9 @@ struct Tpdo1 {
   std::int32_t position_counts;
 };
 inline bool parse_tpdo1(const CanFrame& f, Tpdo1& out) {
-  const std::uint32_t id = f.identifier();
-  if (f.extended() || f.rtr() || id < kTpdo1Base + 1 || id > kTpdo1Base + 127 || f.len != 6) return false;
-  out.node = static_cast<std::uint8_t>(id - kTpdo1Base);
+  const std::uint8_t n = node_of(f, kTpdo1Base, 6);
+  if (n == 0) return false;
+  out.node = n;
   out.statusword = static_cast<std::uint16_t>(get_le(f.data.data(), 2));
   out.position_counts = static_cast<std::int32_t>(get_le(f.data.data() + 2, 4));
   return true;
@@ -107,10 +115,10 @@ struct SdoResponse {
 /// Parses a server response (0x580 + node): 0x60 download confirmed, 0x4x expedited upload
 /// data, 0x80 abort with its 32-bit code.
 inline bool parse_sdo_response(const CanFrame& f, SdoResponse& r) {
-  const std::uint32_t id = f.identifier();
-  if (f.extended() || f.rtr() || id < kSdoTxBase + 1 || id > kSdoTxBase + 127 || f.len != 8) return false;
+  const std::uint8_t n = node_of(f, kSdoTxBase, 8);
+  if (n == 0) return false;
   r = SdoResponse{};
-  r.node = static_cast<std::uint8_t>(id - kSdoTxBase);
+  r.node = n;
   r.index = static_cast<std::uint16_t>(get_le(f.data.data() + 1, 2));
   r.subindex = f.data[3];
   const std::uint8_t cmd = f.data[0];
@@ -131,9 +139,9 @@ inline bool parse_sdo_response(const CanFrame& f, SdoResponse& r) {
 
 /// Heartbeat (0x700 + node): one byte, the NMT state.
 inline bool parse_heartbeat(const CanFrame& f, std::uint8_t& node, NmtState& state) {
-  const std::uint32_t id = f.identifier();
-  if (f.extended() || f.rtr() || id < kHeartbeatBase + 1 || id > kHeartbeatBase + 127 || f.len != 1) return false;
-  node = static_cast<std::uint8_t>(id - kHeartbeatBase);
+  const std::uint8_t n = node_of(f, kHeartbeatBase, 1);
+  if (n == 0) return false;
+  node = n;
   state = static_cast<NmtState>(f.data[0] & 0x7F);
   return true;
 }
@@ -149,9 +157,9 @@ struct Emcy {
   std::uint8_t error_register;
 };
 inline bool parse_emcy(const CanFrame& f, Emcy& e) {
-  const std::uint32_t id = f.identifier();
-  if (f.extended() || f.rtr() || id < kEmcyBase + 1 || id > kEmcyBase + 127 || f.len != 8) return false;
-  e.node = static_cast<std::uint8_t>(id - kEmcyBase);
+  const std::uint8_t n = node_of(f, kEmcyBase, 8);
+  if (n == 0) return false;
+  e.node = n;
   e.error_code = static_cast<std::uint16_t>(get_le(f.data.data(), 2));
   e.error_register = f.data[2];
   return true;
