@@ -19,7 +19,7 @@ ntrfc_test(test_firmware
   firmware/test_numerics.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
-           hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_ati.cpp hal/test_master_link.cpp)
+           hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware).

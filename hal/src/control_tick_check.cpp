@@ -6,6 +6,7 @@
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"
 #include "ntrfc/hal/canopen/cia402_master.hpp"
+#include "ntrfc/hal/canopen/cia402_servo_amps.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/identity_kinematics.hpp"
@@ -15,6 +16,8 @@ template class ControlTick<NtrfcController<float, IdentityKinematics<float, 1>>,
 template class ControlTick<NtrfcController<double, IdentityKinematics<double, 1>>, double>;
 template class VirtualCanBus<64, 8, 8>;
 template class Cia402Master<6>;
+template class Cia402ServoAmps<float, 6>;
+template class Cia402ServoAmps<double, 1>;
 template class AtiForceTorqueSensor<float>;
 template class AtiForceTorqueSensor<double>;
 template class master_link::MasterLinkDevice<float>;

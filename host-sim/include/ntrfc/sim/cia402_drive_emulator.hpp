@@ -2,8 +2,11 @@
 // objects the master configures (expedited SDO; anything else is aborted with 0x06020000,
 // "object does not exist"), heartbeat producer, the 402 state machine (cia402.hpp's table), CSP:
 // on each SYNC the last RPDO1 is applied and TPDO1 (statusword, position actual) is sent.
-// The position follows the target exactly while operation is enabled (an ideal position loop;
-// the plant models of issue 4 replace it). poll() once per millisecond.
+// By default the position follows the target exactly while operation is enabled (an ideal
+// position loop); with set_ideal_tracking(false) a plant model owns the position (it reads
+// target_counts() and operation_enabled() and calls set_position_counts()). Faults: a momentary
+// fault (EMCY, fault reaction, fault until a reset edge) or a persistent one (a reset does not
+// clear it while the cause is there); leaving fault sends EMCY 0x0000. poll() once per millisecond.
 #pragma once
 
 #include <cstdint>
@@ -43,17 +46,22 @@ class Cia402DriveEmulator {
   cia301::NmtState nmt_state() const { return nmt_; }
   std::int32_t position_counts() const { return position_; }
   void set_position_counts(std::int32_t p) { position_ = p; }
+  std::int32_t target_counts() const { return target_; }
+  bool operation_enabled() const { return state_ == cia402::State::kOperationEnabled; }
+  void set_ideal_tracking(bool on) { ideal_ = on; }
   std::uint32_t object(std::uint16_t index, std::uint8_t sub) { return od_[{index, sub}]; }
   /// Stop sending heartbeats (a dead drive or a broken cable).
   void set_silent(bool s) { silent_ = s; }
   /// Refuse SDO writes to this object (abort 0x06090030, value range exceeded).
   void reject(std::uint16_t index) { rejected_ = index; }
-  /// A drive fault: EMCY now, fault reaction at the next SYNC.
-  void inject_fault(std::uint16_t emcy_code) {
-    fault_ = true;
-    std::uint8_t d[8] = {static_cast<std::uint8_t>(emcy_code), static_cast<std::uint8_t>(emcy_code >> 8), 0x01, 0, 0, 0, 0, 0};
-    bus_.send(hal::CanFrame::standard(cia301::kEmcyBase + node_, 8, d));
+  /// A drive fault: EMCY now, fault reaction at the next SYNC. A persistent fault stays until
+  /// clear_fault_cause().
+  void inject_fault(std::uint16_t emcy_code, bool persistent = false) {
+    fault_event_ = true;
+    cause_ = persistent;
+    send_emcy(emcy_code, 0x01);
   }
+  void clear_fault_cause() { cause_ = false; }
 
  private:
   void handle(const hal::CanFrame& f) {
@@ -75,15 +83,22 @@ class Cia402DriveEmulator {
       controlword_ = static_cast<std::uint16_t>(cia301::get_le(f.data.data(), 2));
       target_ = static_cast<std::int32_t>(cia301::get_le(f.data.data() + 2, 4));
     } else if (id == cia301::kSync && f.len == 0 && nmt_ == cia301::NmtState::kOperational) {
-      state_ = cia402::drive_transition(state_, controlword_, prev_controlword_, fault_);
+      const cia402::State before = state_;
+      state_ = cia402::drive_transition(state_, controlword_, prev_controlword_, fault_event_ || cause_);
+      if (state_ == cia402::State::kFaultReactionActive) fault_event_ = false;
       prev_controlword_ = controlword_;
-      if (state_ == cia402::State::kSwitchOnDisabled && (controlword_ & 0x80)) fault_ = false;
-      if (state_ == cia402::State::kOperationEnabled) position_ = target_;
+      if (before == cia402::State::kFault && state_ != cia402::State::kFault) send_emcy(0x0000, 0x00);  // error reset
+      if (ideal_ && state_ == cia402::State::kOperationEnabled) position_ = target_;
       std::uint8_t d[6];
       cia301::put_le(d, cia402::statusword_of(state_), 2);
       cia301::put_le(d + 2, static_cast<std::uint32_t>(position_), 4);
       bus_.send(hal::CanFrame::standard(cia301::kTpdo1Base + node_, 6, d));
     }
+  }
+
+  void send_emcy(std::uint16_t code, std::uint8_t error_register) {
+    std::uint8_t d[8] = {static_cast<std::uint8_t>(code), static_cast<std::uint8_t>(code >> 8), error_register, 0, 0, 0, 0, 0};
+    bus_.send(hal::CanFrame::standard(cia301::kEmcyBase + node_, 8, d));
   }
 
   void sdo(const hal::CanFrame& f) {
@@ -113,7 +128,7 @@ class Cia402DriveEmulator {
   std::int32_t target_ = 0, position_ = 0;
   std::uint32_t since_heartbeat_ = 0;
   std::uint16_t rejected_ = 0;
-  bool silent_ = false, fault_ = false;
+  bool silent_ = false, fault_event_ = false, cause_ = false, ideal_ = true;
 };
 
 }  // namespace ntrfc::sim

@@ -11,12 +11,16 @@
 #include "ntrfc/hal/can/bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"
+#include "ntrfc/hal/servo_amps.hpp"
 
 namespace ntrfc::hal {
 
 struct Cia402DriveConfig {
   std::uint8_t node = 1;
-  double counts_per_rad = 1.0;  ///< encoder counts per joint radian (encoder resolution x gear ratio / 2 pi)
+  /// Encoder counts per joint radian (or metre): encoder counts per motor turn x gear ratio / 2 pi.
+  /// Negative when the encoder counts against the joint's positive direction.
+  double counts_per_rad = 1.0;
+  std::int32_t zero_counts = 0;  ///< the encoder reading at joint angle 0
 };
 
 struct Cia402MasterConfig {
@@ -26,27 +30,8 @@ struct Cia402MasterConfig {
   std::uint16_t response_timeout_ticks = 100;  ///< boot-up, each SDO, each enable step
 };
 
-enum class MasterPhase : std::uint8_t {
-  kIdle = 0,
-  kWaitBootUp,
-  kConfiguring,
-  kConfigured,  ///< communication up, drives not enabled: no motion
-  kEnabling,
-  kEnabled,     ///< commands allowed
-  kFault,
-};
-
-enum class MasterFault : std::uint8_t {
-  kNone = 0,
-  kBootUpTimeout,
-  kSdoTimeout,
-  kSdoAbort,
-  kEnableTimeout,
-  kHeartbeatLost,
-  kEmcy,
-  kUnexpectedState,  ///< a drive left operation enabled on its own
-  kBusOff,
-};
+using MasterPhase = ServoPhase;
+using MasterFault = ServoFault;
 
 template <int N>
 class Cia402Master {
@@ -82,8 +67,12 @@ class Cia402Master {
     return true;
   }
 
-  /// Quick stop to every drive (CiA 402: decelerate and hold); the master goes to kConfigured.
-  void quick_stop() { command_all(static_cast<std::uint16_t>(cia402::Command::kQuickStop)); }
+  /// Quick stop to every drive (CiA 402: decelerate and hold), now and on every following tick;
+  /// the master goes to kConfigured (communication up, no motion) until enable() or disable().
+  void quick_stop() { hold(cia402::Command::kQuickStop); }
+  /// Disable voltage to every drive (they coast or brake, as the drive is set up); the master
+  /// goes to kConfigured.
+  void disable() { hold(cia402::Command::kDisableVoltage); }
   /// Disable voltage to every drive and NMT stop.
   void shutdown() {
     command_all(static_cast<std::uint16_t>(cia402::Command::kDisableVoltage));
@@ -91,17 +80,55 @@ class Cia402Master {
     phase_ = MasterPhase::kIdle;
   }
 
+  /// From kFault: clears the master's fault and resets the drives' faults (controlword 0x80 on a
+  /// rising edge). Ends in kConfigured once every drive reports switch on disabled on fresh
+  /// TPDOs, or in kFault again (kResetTimeout, or the cause, if it is still there).
+  bool fault_reset() {
+    if (phase_ != MasterPhase::kFault || bus_.state() == CanBusState::kBusOff) return false;
+    phase_ = MasterPhase::kResetting;
+    fault_ = MasterFault::kNone;
+    fault_drive_ = -1;
+    wait_ = 0;
+    for (auto& d : st_) {
+      d.tpdos_at_reset = d.tpdos;
+      d.controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+    }
+    return true;
+  }
+
   /// Per-tick target positions (rad), used from the next poll() while enabled.
   void set_targets(const std::array<double, N>& theta_rad) {
     for (int i = 0; i < N; ++i) st_[i].target_counts = to_counts(i, theta_rad[i]);
   }
 
-  /// One control tick: consume received frames, advance the bring-up/enable, send RPDO1s + SYNC.
+  /// One tick: receive() then transmit().
   void poll() {
+    receive();
+    transmit();
+  }
+
+  /// First half of a tick: consume the received frames (TPDO1s answering the last SYNC,
+  /// heartbeats, EMCY, SDO replies) and check the heartbeats and the bus.
+  void receive() {
     ++tick_;
     CanFrame f;
     for (int guard = 0; guard < kMaxFramesPerPoll && bus_.receive(f); ++guard) handle(f);
     if (bus_.state() == CanBusState::kBusOff && phase_ != MasterPhase::kIdle) fail(MasterFault::kBusOff);
+    // Heartbeat consumer: every drive, once configured.
+    if (phase_ == MasterPhase::kConfigured || phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kEnabled ||
+        phase_ == MasterPhase::kResetting) {
+      for (int i = 0; i < N; ++i) {
+        if (tick_ - st_[i].last_heartbeat_tick > cfg_.heartbeat_timeout_ticks) {
+          fail(MasterFault::kHeartbeatLost, i);
+          break;
+        }
+      }
+    }
+  }
+
+  /// Second half: advance the bring-up, enable or reset, then send the RPDO1s and SYNC (the
+  /// drives take the targets set since the last tick at this SYNC).
+  void transmit() {
     switch (phase_) {
       case MasterPhase::kWaitBootUp: {
         bool all = true;
@@ -120,9 +147,32 @@ class Cia402Master {
         if (++wait_ > cfg_.response_timeout_ticks) fail(MasterFault::kSdoTimeout);
         break;
       case MasterPhase::kConfigured:
-      case MasterPhase::kEnabled:
-        cyclic(enabled_controlword());
+        cyclic(held_controlword_);
         break;
+      case MasterPhase::kEnabled:
+        cyclic(static_cast<std::uint16_t>(cia402::Command::kEnableOperation));
+        break;
+      case MasterPhase::kFault:  // keep the drives told: quick stop, target = actual, SYNC
+        cyclic(static_cast<std::uint16_t>(cia402::Command::kQuickStop));
+        break;
+      case MasterPhase::kResetting: {
+        bool all = true;
+        for (int i = 0; i < N; ++i) {
+          const cia402::State s = cia402::decode_statusword(st_[i].statusword);
+          const bool fresh = st_[i].tpdos > st_[i].tpdos_at_reset + 1;
+          if (!fresh || s != cia402::State::kSwitchOnDisabled) all = false;
+          st_[i].controlword = s == cia402::State::kFault ? cia402::next_command_to_enable(s, st_[i].controlword)
+                                                          : static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+        }
+        if (all) {
+          phase_ = MasterPhase::kConfigured;
+          held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+        } else if (++wait_ > cfg_.response_timeout_ticks) {
+          fail(MasterFault::kResetTimeout);
+        }
+        cyclic_per_drive();
+        break;
+      }
       case MasterPhase::kEnabling: {
         bool all = true;
         for (int i = 0; i < N; ++i) {
@@ -141,15 +191,6 @@ class Cia402Master {
       default:
         break;
     }
-    // Heartbeat consumer: every drive, once configured.
-    if (phase_ == MasterPhase::kConfigured || phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kEnabled) {
-      for (int i = 0; i < N; ++i) {
-        if (tick_ - st_[i].last_heartbeat_tick > cfg_.heartbeat_timeout_ticks) {
-          fail(MasterFault::kHeartbeatLost, i);
-          break;
-        }
-      }
-    }
   }
 
   MasterPhase phase() const { return phase_; }
@@ -158,7 +199,9 @@ class Cia402Master {
   std::uint32_t sdo_abort_code() const { return abort_code_; }
   std::uint16_t emcy_code() const { return emcy_code_; }
   std::uint16_t statusword(int i) const { return st_[i].statusword; }
-  double position_rad(int i) const { return static_cast<double>(st_[i].position_counts) / drives_[i].counts_per_rad; }
+  double position_rad(int i) const {
+    return static_cast<double>(st_[i].position_counts - drives_[i].zero_counts) / drives_[i].counts_per_rad;
+  }
   std::int32_t target_counts(int i) const { return st_[i].target_counts; }
   /// TPDO1s received from drive i so far.
   std::uint64_t tpdo_count(int i) const { return st_[i].tpdos; }
@@ -199,6 +242,7 @@ class Cia402Master {
     std::int32_t target_counts = 0;
     std::uint64_t last_heartbeat_tick = 0;
     std::uint64_t tpdos = 0;
+    std::uint64_t tpdos_at_reset = 0;
   };
 
   int drive_of(std::uint8_t node) const {
@@ -208,7 +252,8 @@ class Cia402Master {
   }
 
   std::int32_t to_counts(int i, double rad) const {
-    const double c = rad * drives_[i].counts_per_rad;
+    const double c = rad * drives_[i].counts_per_rad + static_cast<double>(drives_[i].zero_counts);
+    if (!(c > -2147483647.0 && c < 2147483647.0)) return st_[i].position_counts;  // NaN or out of range: hold
     return static_cast<std::int32_t>(c < 0 ? c - 0.5 : c + 0.5);
   }
 
@@ -277,6 +322,7 @@ class Cia402Master {
       if (++cur_drive_ == N) {
         bus_.send(cia301::nmt(cia301::NmtCommand::kStart, 0));
         phase_ = MasterPhase::kConfigured;
+        held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
         for (auto& d : st_) {
           d.controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
           d.last_heartbeat_tick = tick_;  // heartbeats are watched from here on
@@ -287,9 +333,12 @@ class Cia402Master {
     send_config_write();
   }
 
-  std::uint16_t enabled_controlword() const {
-    return phase_ == MasterPhase::kEnabled ? static_cast<std::uint16_t>(cia402::Command::kEnableOperation)
-                                           : static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+  void hold(cia402::Command cw) {
+    if (phase_ == MasterPhase::kEnabled || phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kConfigured) {
+      phase_ = MasterPhase::kConfigured;
+      held_controlword_ = static_cast<std::uint16_t>(cw);
+    }
+    command_all(static_cast<std::uint16_t>(cw));
   }
 
   void cyclic(std::uint16_t cw) {
@@ -325,6 +374,7 @@ class Cia402Master {
   std::uint16_t emcy_code_ = 0;
   std::uint64_t tick_ = 0;
   std::uint16_t wait_ = 0;
+  std::uint16_t held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
   int cur_drive_ = 0, cur_write_ = 0;
 };
 
