@@ -1,6 +1,8 @@
 // Instantiates the control tick for the 1P controller under the firmware's flags, so that a
 // warning or an exception/RTTI dependency in the tick fails the build here and not on a board.
+#include "ntrfc/hal/ati/ati_calibration_reader.hpp"
 #include "ntrfc/hal/ati/ati_ft_sensor.hpp"
+#include "ntrfc/hal/axis_select.hpp"
 #include "ntrfc/hal/ati/netcan_oem.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
@@ -20,6 +22,8 @@ template class Cia402ServoAmps<float, 6>;
 template class Cia402ServoAmps<double, 1>;
 template class AtiForceTorqueSensor<float>;
 template class AtiForceTorqueSensor<double>;
+template class MasterAxis<float>;
+template class ForceTorqueAxis<float>;
 template class master_link::MasterLinkDevice<float>;
 template class master_link::MasterLinkDevice<double>;
 }  // namespace ntrfc::hal

@@ -83,6 +83,7 @@ TEST(AtiNetCanOem, HostAppliesCalibrationCountsAndBias) {
 // The sensor device against the emulated board on the in-process bus.
 #include <cmath>
 
+#include "ntrfc/hal/ati/ati_calibration_reader.hpp"
 #include "ntrfc/hal/ati/ati_ft_sensor.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/sim/ati_ft_emulator.hpp"
@@ -174,6 +175,50 @@ TEST(AtiSensor, SilenceBecomesStaleAndSaturationAFault) {
   r.emu.set_wrench(huge);
   EXPECT_EQ(r.tick(got), DeviceStatus::kFault);
   EXPECT_TRUE(r.sensor.status() & ati::kStatusAnyError);
+}
+
+TEST(AtiSensor, CalibrationIsReadOverTheBusThenUsed) {
+  FtRig r;
+  ati::Calibration wrong;  // what a board starts with before the read-out: nothing sensible
+  r.sensor.set_calibration(wrong);
+  ntrfc::hal::ati::AtiCalibrationReader reader(r.host, 0x0A, 10);
+  reader.start();
+  auto result = ntrfc::hal::ati::AtiCalibrationReader::Result::kBusy;
+  int ticks = 0;
+  for (; ticks < 100 && result == ntrfc::hal::ati::AtiCalibrationReader::Result::kBusy; ++ticks) {
+    r.emu.poll();
+    result = reader.poll();
+  }
+  ASSERT_EQ(result, ntrfc::hal::ati::AtiCalibrationReader::Result::kDone);
+  EXPECT_EQ(ticks, 7);  // six rows and the counts, one request in flight per tick
+  const ati::Calibration want = mini45_like();
+  EXPECT_EQ(reader.calibration().matrix, want.matrix);  // f32 carried bit for bit
+  EXPECT_EQ(reader.calibration().counts_per_force, 16u);
+  EXPECT_EQ(reader.calibration().counts_per_torque, 1000u);
+  r.sensor.set_calibration(reader.calibration());
+  r.sensor.configure();
+  W applied;
+  applied << 12.5, -7.0, 30.0, 0.8, -1.2, 0.3;
+  r.emu.set_wrench(applied);
+  W got;
+  ASSERT_EQ(r.tick(got), DeviceStatus::kOk);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(got(i), applied(i), 0.1);
+}
+
+TEST(AtiSensor, CalibrationReadOutTimesOutOnASilentBoard) {
+  FtRig r;
+  r.emu.set_silent(true);
+  ntrfc::hal::ati::AtiCalibrationReader reader(r.host, 0x0A, 10);
+  reader.start();
+  auto result = ntrfc::hal::ati::AtiCalibrationReader::Result::kBusy;
+  int ticks = 0;
+  for (; ticks < 100 && result == ntrfc::hal::ati::AtiCalibrationReader::Result::kBusy; ++ticks) {
+    r.emu.poll();
+    result = reader.poll();
+  }
+  EXPECT_EQ(result, ntrfc::hal::ati::AtiCalibrationReader::Result::kTimeout);
+  EXPECT_EQ(ticks, 11);
+  EXPECT_EQ(reader.step(), 0);
 }
 
 }  // namespace

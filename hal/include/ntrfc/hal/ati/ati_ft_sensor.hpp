@@ -42,6 +42,9 @@ class AtiForceTorqueSensor final : public ForceTorqueSensor<Scalar, 6> {
     return stale_ > stale_ticks_ ? DeviceStatus::kStale : DeviceStatus::kOk;
   }
 
+  /// The calibration read from the board at bring-up (AtiCalibrationReader), or from a file.
+  void set_calibration(const ati::Calibration& cal) { cal_ = cal; }
+  const ati::Calibration& calibration() const { return cal_; }
   /// Take the next reading as the zero (host-side bias).
   void tare() { tare_pending_ = true; }
   std::uint32_t sample_counter() const { return as_.count(); }

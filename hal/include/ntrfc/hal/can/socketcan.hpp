@@ -33,6 +33,8 @@ class SocketCanBus final : public CanBus {
   std::string open(const std::string& iface, int rcvbuf_bytes = 0);
   void close();
   bool is_open() const { return fd_ >= 0; }
+  /// The socket, for a poll() over several buses; -1 when closed.
+  int fd() const { return fd_; }
 
   bool send(const CanFrame& frame) override;
   /// Next frame, data or error; error frames also update state(). Non-blocking.
