@@ -55,3 +55,6 @@ add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
 target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
 add_test(NAME tshark_decodes_bringup
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+
+# ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
+ntrfc_test(test_board board/test_board_1p.cpp)

@@ -49,6 +49,8 @@ class Cia402DriveEmulator {
   std::int32_t target_counts() const { return target_; }
   bool operation_enabled() const { return state_ == cia402::State::kOperationEnabled; }
   void set_ideal_tracking(bool on) { ideal_ = on; }
+  /// SYNCs taken while operational (the drive's clock: one per control period).
+  std::uint64_t syncs() const { return syncs_; }
   std::uint32_t object(std::uint16_t index, std::uint8_t sub) { return od_[{index, sub}]; }
   /// Stop sending heartbeats (a dead drive or a broken cable).
   void set_silent(bool s) { silent_ = s; }
@@ -83,6 +85,7 @@ class Cia402DriveEmulator {
       controlword_ = static_cast<std::uint16_t>(cia301::get_le(f.data.data(), 2));
       target_ = static_cast<std::int32_t>(cia301::get_le(f.data.data() + 2, 4));
     } else if (id == cia301::kSync && f.len == 0 && nmt_ == cia301::NmtState::kOperational) {
+      ++syncs_;
       const cia402::State before = state_;
       state_ = cia402::drive_transition(state_, controlword_, prev_controlword_, fault_event_ || cause_);
       if (state_ == cia402::State::kFaultReactionActive) fault_event_ = false;
@@ -127,6 +130,7 @@ class Cia402DriveEmulator {
   std::uint16_t controlword_ = 0, prev_controlword_ = 0;
   std::int32_t target_ = 0, position_ = 0;
   std::uint32_t since_heartbeat_ = 0;
+  std::uint64_t syncs_ = 0;
   std::uint16_t rejected_ = 0;
   bool silent_ = false, fault_event_ = false, cause_ = false, ideal_ = true;
 };

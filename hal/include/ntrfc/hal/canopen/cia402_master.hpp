@@ -144,7 +144,7 @@ class Cia402Master {
         break;
       }
       case MasterPhase::kConfiguring:
-        if (++wait_ > cfg_.response_timeout_ticks) fail(MasterFault::kSdoTimeout);
+        if (++wait_ > cfg_.response_timeout_ticks) fail(MasterFault::kSdoTimeout, cur_drive_);
         break;
       case MasterPhase::kConfigured:
         cyclic(held_controlword_);

@@ -1,0 +1,13 @@
+# The Linux controller board: config loader and 1P runtime (platform-independent, tested
+# in-process), and ntrfc-board (SocketCAN, SCHED_FIFO, mlockall, clock_nanosleep).
+find_package(tomlplusplus REQUIRED)
+
+add_library(ntrfc_board_linux STATIC src/board_config.cpp src/board_1p.cpp)
+add_library(ntrfc::board_linux ALIAS ntrfc_board_linux)
+target_include_directories(ntrfc_board_linux PUBLIC include)
+target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::hal PRIVATE tomlplusplus::tomlplusplus)
+target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
+
+add_executable(ntrfc-board src/main.cpp)
+target_link_libraries(ntrfc-board PRIVATE ntrfc_board_linux ntrfc::socketcan ntrfc::can_log)
+target_compile_options(ntrfc-board PRIVATE -Wall -Wextra -Wshadow)

@@ -1,0 +1,108 @@
+// The Linux board's runtime for the 1P model: one prismatic joint on a CiA 402 amplifier in
+// CSP mode, one axis of an ATI F/T sensor, one axis of the master link. Platform-independent:
+// it sees three CanBus endpoints (one SocketCAN socket each on the board, VirtualCanBus
+// endpoints in tests), so the same object runs against hardware, against the emulators over
+// vcan, and in-process.
+//
+// tick() is called once per control period, in every phase:
+//   kBringUp      NMT reset, boot-up, SDO configuration; the F/T calibration read (if "bus")
+//   kEnabling     enable sequence with target = actual
+//   kRunning      ControlTick::tick() (read master, F/T, joints -> NTRFC step -> targets + SYNC),
+//                 force reflection to the master
+//   kStopping     quick stop held for a few ticks, then disable and NMT stop
+//   kStopped      done (clean)
+//   kFault        the amplifiers' fault (or the bring-up's): quick stop held, then shut down
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/controller.hpp"
+#include "ntrfc/hal/ati/ati_calibration_reader.hpp"
+#include "ntrfc/hal/ati/ati_ft_sensor.hpp"
+#include "ntrfc/hal/axis_select.hpp"
+#include "ntrfc/hal/canopen/cia402_servo_amps.hpp"
+#include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/hal/master_link.hpp"
+#include "ntrfc/identity_kinematics.hpp"
+
+namespace ntrfc::board {
+
+enum class BoardPhase : std::uint8_t { kBringUp, kEnabling, kRunning, kStopping, kStopped, kFault };
+const char* to_string(BoardPhase p);
+
+/// CAN filters for each device's socket (standard data frames only).
+struct DeviceFilters {
+  std::array<hal::CanFilter, 8> f{};
+  std::size_t n = 0;
+};
+DeviceFilters amp_filters(const BoardConfig& c);
+DeviceFilters ft_filters(const BoardConfig& c);
+DeviceFilters master_filters(const BoardConfig& c);
+
+class Board1P {
+ public:
+  using Scalar = double;
+  using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
+
+  struct Buses {
+    hal::CanBus& amps;
+    hal::CanBus& ft;
+    hal::CanBus& master;
+  };
+
+  /// `config` must have loaded (load_board_config) with model "1p".
+  Board1P(const BoardConfig& config, Buses buses);
+
+  /// One control period.
+  void tick();
+  /// Ask for a safe shutdown (SIGINT/SIGTERM, or the end of the configured duration).
+  void request_stop() { stop_requested_ = true; }
+
+  BoardPhase phase() const { return phase_; }
+  bool done() const { return phase_ == BoardPhase::kStopped || (phase_ == BoardPhase::kFault && shut_down_); }
+  /// Why the board is in kFault, or "".
+  const std::string& fault_reason() const { return fault_reason_; }
+
+  // Telemetry.
+  std::uint64_t ticks() const { return ticks_; }
+  std::uint64_t running_ticks() const { return running_ticks_; }
+  const Controller::Outputs& last() const { return tick_.last(); }
+  double xdot_C() const { return xdot_C_; }
+  double k_F() const { return config_.k_F[0]; }
+  /// Mean F_M over the last `window` running ticks (a ring of 1000), N.
+  double mean_F_M(int window) const;
+  std::uint64_t held_steps() const { return held_steps_; }
+  const hal::Cia402ServoAmps<Scalar, 1>& amps() const { return amps_; }
+
+ private:
+  void fail(const std::string& why);
+  void drain_master();
+  void bring_up();
+  void enabling();
+  void running();
+  void stopping();
+
+  BoardConfig config_;
+  Buses buses_;
+  hal::Cia402ServoAmps<Scalar, 1> amps_;
+  hal::AtiForceTorqueSensor<Scalar> ft6_;
+  hal::ForceTorqueAxis<Scalar> ft_;
+  hal::ati::AtiCalibrationReader cal_reader_;
+  hal::master_link::MasterLinkDevice<Scalar> master6_;
+  hal::MasterAxis<Scalar> master_;
+  Controller controller_;
+  hal::ControlTick<Controller, Scalar> tick_;
+
+  BoardPhase phase_ = BoardPhase::kBringUp;
+  bool calibrated_ = false, stop_requested_ = false, shut_down_ = false;
+  int phase_ticks_ = 0;
+  std::string fault_reason_;
+  std::uint64_t ticks_ = 0, running_ticks_ = 0, held_steps_ = 0;
+  double xdot_C_ = 0;
+  std::array<double, 1000> f_ring_{};
+};
+
+}  // namespace ntrfc::board

@@ -1,0 +1,194 @@
+// ntrfc-board: the NTRFC controller on an embedded Linux board with SocketCAN.
+//
+//   ntrfc-board CONFIG [--json] [--section.field=value ...]
+//
+// Loads the board config, opens one raw CAN socket per device (servo amplifiers, F/T sensor,
+// master link; each filtered to its identifiers) and one more for the bus log, brings the bus up
+// (NMT, SDO configuration, F/T calibration, enable with target = actual) and runs the control
+// loop at board.control_rate with SCHED_FIFO, mlockall and clock_nanosleep(TIMER_ABSTIME); it
+// says so, and goes on, when it lacks the privileges. Deadline overruns are counted. SIGINT or
+// SIGTERM (or board.duration) shut down safely: quick stop, disable, NMT stop.
+// Exit status: 0 after a clean stop, 1 after a fault or a runtime failure, 2 for bad input.
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/hal/can/log.hpp"
+#include "ntrfc/hal/can/socketcan.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+std::int64_t now_ns() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  timespec t{};
+  t.tv_sec = static_cast<time_t>(ns / 1000000000LL);
+  t.tv_nsec = static_cast<long>(ns % 1000000000LL);
+  return t;
+}
+
+int usage() {
+  std::fprintf(stderr, "usage: ntrfc-board CONFIG [--json] [--section.field=value ...]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ntrfc;
+  std::string config_path;
+  bool json = false;
+  std::vector<std::string> overrides;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") json = true;
+    else if (a == "-h" || a == "--help") return usage();
+    else if (a.rfind("--", 0) == 0) overrides.push_back(a.substr(2));
+    else if (config_path.empty()) config_path = a;
+    else return usage();
+  }
+  if (config_path.empty()) return usage();
+
+  const board::BoardConfigLoad load = board::load_board_config(config_path, overrides);
+  if (!load.ok) {
+    std::fprintf(stderr, "ntrfc-board: %s\n", load.error.c_str());
+    return 2;
+  }
+  const board::BoardConfig& cfg = load.config;
+
+  // One socket per device, each filtered to its identifiers; one unfiltered for the log.
+  hal::SocketCanBus amps_bus, ft_bus, master_bus, log_bus;
+  struct Open {
+    hal::SocketCanBus* bus;
+    board::DeviceFilters filters;
+    const char* what;
+  };
+  Open opens[] = {{&amps_bus, board::amp_filters(cfg), "servo amplifiers"},
+                  {&ft_bus, board::ft_filters(cfg), "F/T sensor"},
+                  {&master_bus, board::master_filters(cfg), "master link"}};
+  for (auto& o : opens) {
+    const std::string err = o.bus->open(cfg.can_interface, cfg.rcvbuf_bytes);
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-board: %s socket: %s\n", o.what, err.c_str());
+      return 1;
+    }
+    o.bus->set_filters(o.filters.f.data(), o.filters.n);
+  }
+  const bool logging = !cfg.log_pcap.empty() || !cfg.log_candump.empty();
+  hal::PcapWriter pcap;
+  std::ofstream candump;
+  if (logging) {
+    const std::string err = log_bus.open(cfg.can_interface, cfg.rcvbuf_bytes > 0 ? cfg.rcvbuf_bytes : 4 << 20);
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-board: log socket: %s\n", err.c_str());
+      return 1;
+    }
+    if (!cfg.log_pcap.empty()) {
+      const std::string perr = pcap.open(cfg.log_pcap);
+      if (!perr.empty()) {
+        std::fprintf(stderr, "ntrfc-board: log.pcap: %s\n", perr.c_str());
+        return 1;
+      }
+    }
+    if (!cfg.log_candump.empty()) {
+      candump.open(cfg.log_candump);
+      if (!candump) {
+        std::fprintf(stderr, "ntrfc-board: log.candump: cannot write %s: %s\n", cfg.log_candump.c_str(), std::strerror(errno));
+        return 1;
+      }
+    }
+  }
+
+  // Real-time set-up: each step says what it could not do, and the board goes on.
+  if (cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::fprintf(stderr, "ntrfc-board: mlockall: %s: memory not locked, page faults can delay ticks\n", std::strerror(errno));
+  sched_param sp{};
+  sp.sched_priority = cfg.rt_priority;
+  const bool fifo = sched_setscheduler(0, SCHED_FIFO, &sp) == 0;
+  if (!fifo)
+    std::fprintf(stderr, "ntrfc-board: SCHED_FIFO priority %d: %s: running at normal priority\n", cfg.rt_priority, std::strerror(errno));
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  board::Board1P b(cfg, {amps_bus, ft_bus, master_bus});
+  std::fprintf(stderr, "ntrfc-board: %s on %s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.can_interface.c_str(),
+               cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
+
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
+  std::int64_t deadline = now_ns();
+  std::uint64_t overruns = 0, resyncs = 0, logged = 0;
+  std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
+  const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
+  for (std::uint64_t k = 0; k < max_ticks && !b.done(); ++k) {
+    deadline += period_ns;
+    const timespec ts = to_timespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t woke = now_ns();
+    if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
+    if (g_stop) b.request_stop();
+    b.tick();
+    const std::int64_t end = now_ns();
+    if (end - woke > max_tick_ns) max_tick_ns = end - woke;
+    if (end > deadline + period_ns) {
+      ++overruns;
+      // Far behind (stopped in a debugger, a long preemption): start again from now rather than
+      // run a burst of late ticks.
+      if (end > deadline + 10 * period_ns) {
+        deadline = end;
+        ++resyncs;
+      }
+    }
+    if (logging) {
+      hal::CanFrame f;
+      for (int guard = 0; guard < 4096 && log_bus.receive(f); ++guard) {
+        if (pcap.is_open()) pcap.write(f);
+        if (candump.is_open()) candump << hal::format_candump(f, cfg.can_interface) << '\n';
+        ++logged;
+      }
+    }
+  }
+  pcap.close();
+  if (candump.is_open()) candump.close();
+
+  const double expected = b.xdot_C() / b.k_F();
+  const double mean_f = b.mean_F_M(500);
+  if (json) {
+    std::printf(
+        "{\"phase\": \"%s\", \"fault\": \"%s\", \"ticks\": %llu, \"running_ticks\": %llu, \"held_steps\": %llu, "
+        "\"overruns\": %llu, \"resyncs\": %llu, \"max_wake_late_us\": %.1f, \"max_tick_us\": %.1f, \"sched_fifo\": %s, "
+        "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu}\n",
+        board::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
+        static_cast<unsigned long long>(b.running_ticks()), static_cast<unsigned long long>(b.held_steps()),
+        static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(resyncs), max_wake_late_ns * 1e-3,
+        max_tick_ns * 1e-3, fifo ? "true" : "false", b.xdot_C(), b.k_F(), mean_f, expected,
+        static_cast<unsigned long long>(logged));
+  } else {
+    std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
+                board::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
+                static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
+                static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
+    std::printf("ntrfc-board: F_M %.4f N over the last 0.5 s; xdot_C / K_F = %.4f N\n", mean_f, expected);
+  }
+  return b.phase() == board::BoardPhase::kStopped ? 0 : 1;
+}

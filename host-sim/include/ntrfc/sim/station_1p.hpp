@@ -1,0 +1,76 @@
+// The 1P laboratory behind a CAN bus: the paper's 1P device and its environment (Plant1P), the
+// joint's CiA 402 amplifier in CSP mode closing its position loop on the plant, the ATI F/T
+// sensor reading the contact force, and the operator's station sending the scripted rate
+// profile over the master link. Everything speaks the real frames, on three CanBus endpoints
+// (SocketCAN sockets in ntrfc-sim, VirtualCanBus endpoints in tests), so ntrfc-board runs
+// against it exactly as against the hardware.
+//
+// Time is the drive's: each SYNC the amplifier takes advances the plant one control period
+// (a drive is slaved to SYNC), whatever the wall clock does. At each SYNC the amplifier
+// reports the position sampled at that instant, then applies
+//   f_A = kP (theta_C - L_A) + kD (theta_C' - L_A')   (theta_C' from successive targets)
+// over the coming period (quick stop: the same loop on the held target; disabled: f_A = 0).
+// The F/T sensor answers each request with the contact force at the current plant state; the
+// station sends one rate command per SYNC.
+#pragma once
+
+#include <cstdint>
+
+#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/sim/ati_ft_emulator.hpp"
+#include "ntrfc/sim/cia402_drive_emulator.hpp"
+#include "ntrfc/sim/plant_1p.hpp"
+#include "ntrfc/sim/scenario_1p.hpp"
+
+namespace ntrfc::sim {
+
+/// The calibration the emulated sensor reports (a cross-coupled, well-conditioned matrix in SI
+/// units, 1 gauge count = 1 mN or 0.01 mN m): the board reads it over the bus.
+hal::ati::Calibration station_ft_calibration();
+
+class Station1P {
+ public:
+  struct Buses {
+    hal::CanBus& drive;
+    hal::CanBus& ft;
+    hal::CanBus& master;
+  };
+  /// Bus layout and scaling from the board's config, physics and operator from the scenario.
+  Station1P(const board::BoardConfig& board, const Scenario1P& scenario, Buses buses);
+
+  /// Handle everything that has arrived (any number of SYNCs).
+  void poll();
+
+  double t_s() const { return static_cast<double>(drive_.syncs()) * dt_s_; }
+  const Plant1P& plant() const { return plant_; }
+  const Cia402DriveEmulator& drive() const { return drive_; }
+  /// The drive has been told NMT stop after running (the board has shut down).
+  bool board_stopped() const { return drive_.nmt_state() == hal::cia301::NmtState::kStopped && drive_.syncs() > 0; }
+  std::uint64_t commands_sent() const { return seq_count_; }
+  std::uint64_t reflections() const { return reflections_; }
+  double last_reflection_N() const { return last_reflection_N_; }
+  double peak_contact_force_N() const { return peak_force_N_; }
+
+ private:
+  void on_sync();
+  void send_command();
+
+  board::BoardConfig board_;
+  Scenario1P scenario_;
+  Buses buses_;
+  double dt_s_;
+  double counts_per_m_;
+  std::int32_t zero_counts_;
+  Plant1P plant_;
+  Cia402DriveEmulator drive_;
+  AtiFtEmulator ft_;
+  std::uint64_t syncs_seen_ = 0;
+  double prev_target_m_ = 0;
+  bool have_prev_target_ = false;
+  std::uint8_t seq_ = 0;
+  std::uint64_t seq_count_ = 0, reflections_ = 0;
+  double last_reflection_N_ = 0, peak_force_N_ = 0;
+};
+
+}  // namespace ntrfc::sim

@@ -1,0 +1,133 @@
+// ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against.
+//
+//   ntrfc-sim --board BOARD.toml --scenario SCENARIO.toml [--can IFACE] [--idle-timeout S] [--json]
+//
+// The amplifier, the F/T sensor and the operator's station (Station1P) answer on IFACE (default:
+// the board config's can.interface), each on its own filtered socket. The plant advances one
+// control period per SYNC. Exits 0 once the board has shut the drive down (NMT stop), 1 if no
+// frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
+#include <poll.h>
+
+#include <csignal>
+#include <cstdio>
+#include <string>
+
+#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/hal/can/socketcan.hpp"
+#include "ntrfc/hal/canopen/cia301.hpp"
+#include "ntrfc/sim/scenario_1p.hpp"
+#include "ntrfc/sim/station_1p.hpp"
+
+namespace {
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+int usage() {
+  std::fprintf(stderr, "usage: ntrfc-sim --board BOARD.toml --scenario SCENARIO.toml [--can IFACE] [--idle-timeout S] [--json]\n");
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ntrfc;
+  std::string board_path, scenario_path, iface;
+  double idle_timeout_s = 10;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--board" && value(board_path)) continue;
+    if (a == "--scenario" && value(scenario_path)) continue;
+    if (a == "--can" && value(iface)) continue;
+    if (a == "--json") {
+      json = true;
+      continue;
+    }
+    if (a == "--idle-timeout" && value(v)) {
+      char* end = nullptr;
+      idle_timeout_s = std::strtod(v.c_str(), &end);
+      if (!end || *end || !(idle_timeout_s > 0)) {
+        std::fprintf(stderr, "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got \"%s\")\n", v.c_str());
+        return 2;
+      }
+      continue;
+    }
+    return usage();
+  }
+  if (board_path.empty() || scenario_path.empty()) return usage();
+  const board::BoardConfigLoad bl = board::load_board_config(board_path);
+  if (!bl.ok) {
+    std::fprintf(stderr, "ntrfc-sim: %s\n", bl.error.c_str());
+    return 2;
+  }
+  const sim::ScenarioLoad sl = sim::load_scenario_1p(scenario_path, {});
+  if (!sl.ok) {
+    std::fprintf(stderr, "ntrfc-sim: %s\n", sl.error.c_str());
+    return 2;
+  }
+  const board::BoardConfig& cfg = bl.config;
+  if (iface.empty()) iface = cfg.can_interface;
+
+  hal::SocketCanBus drive_bus, ft_bus, master_bus;
+  hal::SocketCanBus* buses[] = {&drive_bus, &ft_bus, &master_bus};
+  const std::uint8_t node = cfg.joints[0].node;
+  constexpr std::uint32_t kStd = 0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag;
+  const hal::CanFilter drive_f[] = {{hal::cia301::kNmt, kStd}, {hal::cia301::kSync, kStd},
+                                    {hal::cia301::kRpdo1Base + node, kStd}, {hal::cia301::kSdoRxBase + node, kStd}};
+  const hal::CanFilter ft_f[] = {{static_cast<std::uint32_t>(cfg.ft_base_id) << 4, kStd & ~0xFu}};
+  const hal::CanFilter master_f[] = {{cfg.master_base_id + 2, kStd}};
+  for (auto* b : buses) {
+    const std::string err = b->open(iface, 1 << 20);
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-sim: %s\n", err.c_str());
+      return 1;
+    }
+  }
+  drive_bus.set_filters(drive_f, 4);
+  ft_bus.set_filters(ft_f, 1);
+  master_bus.set_filters(master_f, 1);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  sim::Station1P station(cfg, sl.scenario, {drive_bus, ft_bus, master_bus});
+  std::fprintf(stderr, "ntrfc-sim: 1P laboratory (%s) on %s: drive node %u, F/T base 0x%02X, master 0x%03X\n",
+               scenario_path.c_str(), iface.c_str(), node, cfg.ft_base_id, cfg.master_base_id);
+  pollfd fds[3];
+  for (int i = 0; i < 3; ++i) fds[i] = {buses[i]->fd(), POLLIN, 0};
+  int idle_ms = 0;
+  const int idle_limit_ms = static_cast<int>(idle_timeout_s * 1000);
+  int rc = 0;
+  while (!g_stop) {
+    const int n = ::poll(fds, 3, 50);
+    if (n > 0) idle_ms = 0;
+    else if ((idle_ms += 50) >= idle_limit_ms) {
+      std::fprintf(stderr, "ntrfc-sim: no frame on %s for %.1f s\n", iface.c_str(), idle_timeout_s);
+      rc = 1;
+      break;
+    }
+    station.poll();
+    if (station.board_stopped()) break;
+  }
+  const auto& p = station.plant();
+  if (json) {
+    std::printf("{\"t_s\": %.4f, \"L_A\": %.6g, \"contact_force\": %.6g, \"peak_contact_force\": %.6g, \"commands_sent\": %llu, "
+                "\"reflections\": %llu, \"last_reflection\": %.4g, \"board_stopped\": %s}\n",
+                station.t_s(), p.L_A(), p.contact_force(), station.peak_contact_force_N(),
+                static_cast<unsigned long long>(station.commands_sent()), static_cast<unsigned long long>(station.reflections()),
+                station.last_reflection_N(), station.board_stopped() ? "true" : "false");
+  } else {
+    std::printf("ntrfc-sim: t = %.3f s, L_A = %.6f m, contact force %.4f N (peak %.4f N), %llu commands, %llu reflections\n",
+                station.t_s(), p.L_A(), p.contact_force(), station.peak_contact_force_N(),
+                static_cast<unsigned long long>(station.commands_sent()), static_cast<unsigned long long>(station.reflections()));
+  }
+  return rc;
+}

@@ -1,0 +1,147 @@
+// ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus: the same
+// objects, frames and phases as ntrfc-board against ntrfc-sim on vcan0, in lock-step.
+#include "ntrfc/board/board_1p.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/sim/station_1p.hpp"
+
+namespace {
+
+using namespace ntrfc;
+using Bus = hal::VirtualCanBus<1024, 8, 8>;
+
+const std::string kConfig = std::string(NTRFC_SOURCE_DIR) + "/board/merlin-linux/config/1p_vcan.toml";
+const std::string kScenario = std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml";
+
+struct Lab {
+  board::BoardConfig cfg;
+  sim::Scenario1P scenario;
+  Bus bus;
+  Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
+  std::unique_ptr<board::Board1P> board;
+  std::unique_ptr<sim::Station1P> station;
+
+  explicit Lab(const std::vector<std::string>& board_overrides = {}) {
+    auto bl = board::load_board_config(kConfig, board_overrides);
+    EXPECT_TRUE(bl.ok) << bl.error;
+    cfg = bl.config;
+    auto sl = sim::load_scenario_1p(kScenario, {});
+    EXPECT_TRUE(sl.ok) << sl.error;
+    scenario = sl.scenario;
+    for (Bus::Endpoint* e : {&b_amps, &b_ft, &b_master, &s_drive, &s_ft, &s_master}) bus.attach(*e);
+    auto set = [](Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
+    set(b_amps, board::amp_filters(cfg));
+    set(b_ft, board::ft_filters(cfg));
+    set(b_master, board::master_filters(cfg));
+    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master});
+    station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
+  }
+  void tick() {
+    board->tick();
+    station->poll();
+  }
+  int run_until(board::BoardPhase p, int max_ticks) {
+    for (int k = 0; k < max_ticks; ++k) {
+      tick();
+      if (board->phase() == p || board->phase() == board::BoardPhase::kFault) return k;
+    }
+    return -1;
+  }
+};
+
+TEST(Board1P, BringUpEnableContactSteadyForceAndShutdown) {
+  Lab lab;
+  ASSERT_GE(lab.run_until(board::BoardPhase::kRunning, 2000), 0) << lab.board->fault_reason();
+  // 8 s of the paper's scenario: ramp to 0.1 m/s in 1 s, contact at L_0 = 0.1 m, settle.
+  for (int k = 0; k < 8000; ++k) {
+    lab.tick();
+    ASSERT_NE(lab.board->phase(), board::BoardPhase::kFault) << lab.board->fault_reason() << " at " << k;
+    ASSERT_TRUE(std::isfinite(lab.board->last().theta_C(0)));
+  }
+  const double expected = lab.scenario.op.rate_mps / lab.cfg.k_F[0];  // -4.444 N
+  const double measured = lab.board->mean_F_M(500);
+  EXPECT_NEAR(measured, expected, 0.03 * std::fabs(expected)) << "F_M " << measured << " vs " << expected;
+  EXPECT_NEAR(lab.station->plant().contact_force(), expected, 0.03 * std::fabs(expected));
+  EXPECT_NEAR(lab.board->xdot_C(), lab.scenario.op.rate_mps, 1e-4);  // one master-link count
+  // Force reflection arrives at the station (0.01 N per count).
+  EXPECT_GT(lab.station->reflections(), 7000u);
+  EXPECT_NEAR(lab.station->last_reflection_N(), measured, 0.02);
+  EXPECT_EQ(lab.board->held_steps(), 0u);
+
+  lab.board->request_stop();
+  const int k = lab.run_until(board::BoardPhase::kStopped, 200);
+  ASSERT_GE(k, 0) << lab.board->fault_reason();
+  EXPECT_TRUE(lab.board->done());
+  EXPECT_TRUE(lab.station->board_stopped());  // NMT stop reached the drive
+  EXPECT_NE(lab.station->drive().state(), hal::cia402::State::kOperationEnabled);
+}
+
+TEST(Board1P, AnAmplifierFallingSilentDuringBringUpIsAFaultAndTheBoardShutsDown) {
+  Lab lab({"servo.response_timeout_ms=50"});
+  // The drive has booted (the board's constructor sent the NMT reset); now it hears nothing more.
+  const hal::CanFilter none{0x7FF, 0x7FF};
+  lab.s_drive.set_filters(&none, 1);
+  const int k = lab.run_until(board::BoardPhase::kFault, 500);
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+  EXPECT_EQ(lab.board->fault_reason(), "servo amplifiers: SDO timeout (joint 0)");
+  EXPECT_LE(k, 50 + 2);
+  for (int k = 0; k < 100; ++k) lab.tick();
+  EXPECT_TRUE(lab.board->done());
+}
+
+TEST(Board1P, ADriveFaultWhileRunningStopsTheArm) {
+  Lab lab;
+  ASSERT_GE(lab.run_until(board::BoardPhase::kRunning, 2000), 0) << lab.board->fault_reason();
+  for (int k = 0; k < 500; ++k) lab.tick();
+  const_cast<sim::Cia402DriveEmulator&>(lab.station->drive()).inject_fault(0x2310);
+  lab.run_until(board::BoardPhase::kFault, 10);
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+  EXPECT_NE(lab.board->fault_reason().find("EMCY"), std::string::npos) << lab.board->fault_reason();
+  for (int k = 0; k < 100; ++k) lab.tick();
+  EXPECT_TRUE(lab.board->done());
+  EXPECT_EQ(lab.station->drive().state(), hal::cia402::State::kFault);
+}
+
+TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
+  struct Case {
+    std::string override_, expect;
+  };
+  const Case cases[] = {
+      {"board.model=\"puma\"", "board.model: must be \"1p\""},
+      {"board.control_rate=0", "board.control_rate: must be in [10, 10000]"},
+      {"board.control_rate=300", "board.control_rate: must give a whole number of milliseconds"},
+      {"ntrfc.k_F=0.01", "ntrfc.k_F: must be in [-1000, 0]"},
+      {"ntrfc.k_F=[-0.01, -0.02]", "ntrfc.k_F: needs 1 values"},
+      {"servo.heartbeat_timeout_ms=20", "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms"},
+      {"ft.calibration=\"guess\"", "ft.calibration: must be \"bus\""},
+      {"ft.base_id=0x30", "master.base_id: its frames (0x300..+2) overlap"},
+      {"can.interface=\"\"", "can.interface: must be an interface name"},
+      {"master.reflect=1", "master.reflect: must be true or false"},
+      {"board.colour=\"red\"", "board.colour: unknown field"},
+  };
+  for (const auto& c : cases) {
+    const auto r = board::load_board_config(kConfig, {c.override_});
+    EXPECT_FALSE(r.ok) << c.override_;
+    EXPECT_EQ(r.error.find(kConfig + ": " + c.expect), 0u) << c.override_ << " -> " << r.error;
+    EXPECT_EQ(r.error.find('\n'), std::string::npos);
+  }
+  EXPECT_EQ(board::load_board_config("/nonexistent.toml").error.find("/nonexistent.toml: "), 0u);
+}
+
+TEST(BoardConfig, EncoderScalingFromCountsGearAndLead) {
+  auto r = board::load_board_config(kConfig);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_DOUBLE_EQ(r.config.joints[0].counts_per_unit(), 4096.0 * 10.0 / 0.005);
+  board::JointConfig rev;
+  rev.encoder_counts_per_rev = 2000;
+  rev.gear_ratio = 100;
+  rev.direction = -1;
+  EXPECT_NEAR(rev.counts_per_unit(), -2000.0 * 100.0 / (2 * M_PI), 1e-9);
+}
+
+}  // namespace
