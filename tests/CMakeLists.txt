@@ -55,3 +55,16 @@ add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
 target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
 add_test(NAME tshark_decodes_bringup
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+
+# SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
+# (tools/vm, docs/vm-test.md), since the build machine's kernel may have no CAN support. Only in
+# the plain build: the sanitizer build need not boot a second VM.
+if(NOT NTRFC_SANITIZE)
+  add_executable(socketcan_vm_probe hal/socketcan_vm_probe.cpp)
+  target_link_libraries(socketcan_vm_probe PRIVATE ntrfc::socketcan Threads::Threads)
+  target_compile_options(socketcan_vm_probe PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+  add_test(NAME socketcan_vm
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
+                   -- socketcan_vm_probe vcan0 vcan1)
+  set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
+endif()
