@@ -1,5 +1,6 @@
 // SocketCAN without a CAN-capable kernel: what can be checked here is the error-frame state rule
-// and that a failed open says why in one line. The real-bus test runs under qemu (issue 5).
+// and that a failed open says why in one line. The real-bus test runs under qemu: ctest
+// socketcan_vm, tests/hal/socketcan_vm_probe.cpp (docs/vm-test.md).
 #include "ntrfc/hal/can/socketcan.hpp"
 
 #include <linux/can/error.h>
