@@ -58,3 +58,16 @@ add_test(NAME tshark_decodes_bringup
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
 ntrfc_test(test_board board/test_board_1p.cpp)
+
+# SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
+# (tools/vm, docs/vm-test.md), since the build machine's kernel may have no CAN support. Only in
+# the plain build: the sanitizer build need not boot a second VM.
+if(NOT NTRFC_SANITIZE)
+  add_executable(socketcan_vm_probe hal/socketcan_vm_probe.cpp)
+  target_link_libraries(socketcan_vm_probe PRIVATE ntrfc::socketcan Threads::Threads)
+  target_compile_options(socketcan_vm_probe PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+  add_test(NAME socketcan_vm
+           COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
+                   -- socketcan_vm_probe vcan0 vcan1)
+  set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
+endif()
