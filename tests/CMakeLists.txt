@@ -70,4 +70,14 @@ if(NOT NTRFC_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
                    -- socketcan_vm_probe vcan0 vcan1)
   set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
+  # ntrfc-board against ntrfc-sim on vcan0 in the same VM kit: bring-up to shutdown, steady force.
+  add_test(NAME board_vm
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>)
+  set_tests_properties(board_vm PROPERTIES TIMEOUT 200)
 endif()
+
+# ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.
+add_test(NAME board_bad_input
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
+                 ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)

@@ -187,8 +187,12 @@ void Board1P::enabling() {
 void Board1P::running() {
   const auto& out = tick_.tick();
   ++running_ticks_;
-  if (out.status != StepStatus::kRunning) ++held_steps_;
-  f_ring_[running_ticks_ % f_ring_.size()] = out.F_M(0);
+  if (out.status != StepStatus::kRunning) {
+    ++held_steps_;  // an input was stale or invalid: the step held theta_C and measured nothing
+  } else {
+    f_ring_[valid_steps_ % f_ring_.size()] = out.F_M(0);
+    ++valid_steps_;
+  }
   xdot_C_ = out.xdot_M(0) + out.xdot_F(0);  // s xdot_C: the operator's part of the sum
   if (config_.master_reflect) {
     Cartesian<Scalar, 6> F = Cartesian<Scalar, 6>::Zero();
@@ -215,12 +219,11 @@ void Board1P::stopping() {
 }
 
 double Board1P::mean_F_M(int window) const {
-  const int n = static_cast<int>(running_ticks_ < static_cast<std::uint64_t>(window) ? running_ticks_ : static_cast<std::uint64_t>(window));
-  const int cap = static_cast<int>(f_ring_.size());
-  if (n <= 0 || n > cap) return NAN;
+  const std::uint64_t n = valid_steps_ < static_cast<std::uint64_t>(window) ? valid_steps_ : static_cast<std::uint64_t>(window);
+  if (window <= 0 || n == 0 || n > f_ring_.size()) return NAN;
   double sum = 0;
-  for (int k = 0; k < n; ++k) sum += f_ring_[(running_ticks_ - static_cast<std::uint64_t>(k)) % f_ring_.size()];
-  return sum / n;
+  for (std::uint64_t k = 1; k <= n; ++k) sum += f_ring_[(valid_steps_ - k) % f_ring_.size()];
+  return sum / static_cast<double>(n);
 }
 
 }  // namespace ntrfc::board

@@ -1,6 +1,9 @@
 #include "ntrfc/board/board_config.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -155,7 +158,20 @@ void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides
     } catch (const toml::parse_error&) {
       parsed = toml::table{{"v", value}};
     }
-    toml::table* sec = doc[key.substr(0, dot)].as_table();
+    // "joint[i].field" addresses the i-th [[joint]] table.
+    const std::string sec_name = key.substr(0, dot);
+    toml::table* sec = nullptr;
+    const auto bracket = sec_name.find('[');
+    if (bracket != std::string::npos && sec_name.back() == ']') {
+      toml::array* arr = doc[sec_name.substr(0, bracket)].as_array();
+      char* end = nullptr;
+      const std::string idx = sec_name.substr(bracket + 1, sec_name.size() - bracket - 2);
+      const long i = std::strtol(idx.c_str(), &end, 10);
+      if (arr && !idx.empty() && *end == 0 && i >= 0 && static_cast<std::size_t>(i) < arr->size())
+        sec = arr->get(static_cast<std::size_t>(i))->as_table();
+    } else {
+      sec = doc[sec_name].as_table();
+    }
     if (!sec) {
       error = "command line (--" + key + "): " + key.substr(0, dot) + ": unknown section";
       return;
@@ -169,6 +185,12 @@ void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides
 BoardConfigLoad load_board_config(const std::string& path, const std::vector<std::string>& overrides) {
   BoardConfigLoad out;
   toml::table doc;
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    out.error = path + ": cannot read the file: " + std::strerror(errno);
+    return out;
+  }
   try {
     doc = toml::parse_file(path);
   } catch (const toml::parse_error& e) {

@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
                 board::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
                 static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
                 static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
-    std::printf("ntrfc-board: F_M %.4f N over the last 0.5 s; xdot_C / K_F = %.4f N\n", mean_f, expected);
+    std::printf("ntrfc-board: F_M %.4f N over the last 500 steps that ran; xdot_C / K_F = %.4f N\n", mean_f, expected);
   }
   return b.phase() == board::BoardPhase::kStopped ? 0 : 1;
 }

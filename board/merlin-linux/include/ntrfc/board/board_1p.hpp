@@ -72,7 +72,7 @@ class Board1P {
   const Controller::Outputs& last() const { return tick_.last(); }
   double xdot_C() const { return xdot_C_; }
   double k_F() const { return config_.k_F[0]; }
-  /// Mean F_M over the last `window` running ticks (a ring of 1000), N.
+  /// Mean F_M over the last `window` steps that ran (not held; a ring of 1000), N.
   double mean_F_M(int window) const;
   std::uint64_t held_steps() const { return held_steps_; }
   const hal::Cia402ServoAmps<Scalar, 1>& amps() const { return amps_; }
@@ -100,7 +100,7 @@ class Board1P {
   bool calibrated_ = false, stop_requested_ = false, shut_down_ = false;
   int phase_ticks_ = 0;
   std::string fault_reason_;
-  std::uint64_t ticks_ = 0, running_ticks_ = 0, held_steps_ = 0;
+  std::uint64_t ticks_ = 0, running_ticks_ = 0, held_steps_ = 0, valid_steps_ = 0;
   double xdot_C_ = 0;
   std::array<double, 1000> f_ring_{};
 };

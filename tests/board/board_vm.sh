@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# ntrfc-board against ntrfc-sim on vcan0, in a Debian kernel under qemu (tools/vm): bring-up,
+# enable, the paper's 1P rate command into contact, 8 s, shutdown. Checks the board's clean
+# stop, the steady force within 3% of xdot_C/K_F, the NMT stop reaching the emulated drive,
+# force reflection at the station and a bus log.
+#   board_vm.sh ROOT NTRFC_BOARD NTRFC_SIM
+set -euo pipefail
+root=$1 board=$2 sim=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cat >"$work/guest.sh" <<'GUEST'
+./ntrfc-sim --board 1p_vcan.toml --scenario 1p_paper.toml --json >/tmp/sim.json 2>/tmp/sim.err &
+sleep 0.5
+./ntrfc-board 1p_vcan.toml --board.duration=8 --json --log.candump=/tmp/bus.log >/tmp/board.json; rc=$?
+wait
+cat /tmp/sim.err
+echo "BOARD $(cat /tmp/board.json)"
+echo "SIM $(cat /tmp/sim.json)"
+echo "LOG $(wc -l </tmp/bus.log) lines; first: $(head -n 1 /tmp/bus.log)"
+exit $rc
+GUEST
+"$root/tools/vm/run" --timeout 150 --smp 2 --file "$board" --file "$sim" \
+  --file "$root/board/merlin-linux/config/1p_vcan.toml" --file "$root/host-sim/scenarios/1p_paper.toml" \
+  --file "$work/guest.sh" -- sh guest.sh | tee "$work/out"
+/usr/bin/python3 -I - "$work/out" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+def get(tag):
+    for l in lines:
+        if l.startswith(tag + " {"):
+            return json.loads(l[len(tag) + 1:])
+    sys.exit(f"board_vm: no {tag} summary in the VM's output")
+b, s = get("BOARD"), get("SIM")
+log = [l for l in lines if l.startswith("LOG ")]
+fails = []
+def check(ok, what):
+    print(("PASS " if ok else "FAIL ") + what)
+    if not ok: fails.append(what)
+check(b["phase"] == "stopped" and b["fault"] == "", f"board stopped cleanly (phase {b['phase']}, fault '{b['fault']}')")
+exp = b["xdot_C"] / b["k_F"]
+check(abs(exp - 0.1 / -0.0225) < 1e-3, f"xdot_C/K_F = {exp:.4f} N is the scenario's 0.1/-0.0225")
+err = abs(b["F_M_mean_last_500"] - exp) / abs(exp)
+check(err <= 0.03, f"steady force {b['F_M_mean_last_500']:.4f} N within 3% of {exp:.4f} N ({100*err:.2f}%)")
+check(s["board_stopped"], "the drive received NMT stop")
+check(s["reflections"] > 1000 and abs(s["last_reflection"] - b["F_M_mean_last_500"]) < 0.05,
+      f"force reflection at the station ({s['reflections']} frames, last {s['last_reflection']} N)")
+check(b["frames_logged"] > 10000 and log and int(log[0].split()[1]) == b["frames_logged"],
+      f"bus log: {b['frames_logged']} frames")
+print(f"board_vm: {b['running_ticks']} running ticks, {b['held_steps']} held, {b['overruns']} overruns, "
+      f"worst wake-up {b['max_wake_late_us']:.0f} us, SCHED_FIFO {b['sched_fifo']} (TCG emulation)")
+sys.exit(1 if fails else 0)
+PY
