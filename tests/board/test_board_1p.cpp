@@ -66,6 +66,7 @@ TEST(Board1P, BringUpEnableContactSteadyForceAndShutdown) {
   const double expected = lab.scenario.op.rate_mps / lab.cfg.k_F[0];  // -4.444 N
   const double measured = lab.board->mean_F_M(500);
   EXPECT_NEAR(measured, expected, 0.03 * std::fabs(expected)) << "F_M " << measured << " vs " << expected;
+  RecordProperty("steady_F_M_N", std::to_string(measured));
   EXPECT_NEAR(lab.station->plant().contact_force(), expected, 0.03 * std::fabs(expected));
   EXPECT_NEAR(lab.board->xdot_C(), lab.scenario.op.rate_mps, 1e-4);  // one master-link count
   // Force reflection arrives at the station (0.01 N per count).
