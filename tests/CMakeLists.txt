@@ -16,7 +16,9 @@ ntrfc_test(test_firmware
   firmware/test_controller.cpp
   firmware/test_resolved_rate.cpp
   firmware/test_fma.cpp
-  firmware/test_numerics.cpp)
+  firmware/test_numerics.cpp
+  firmware/test_fixed.cpp
+  firmware/test_fixed_6dof.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
@@ -33,7 +35,8 @@ ntrfc_test(test_host_sim
   host-sim/test_metrics.cpp
   host-sim/test_stability_1p.cpp
   host-sim/test_scenario_1p.cpp
-  host-sim/test_closed_loop_1p.cpp)
+  host-sim/test_closed_loop_1p.cpp
+  host-sim/test_fixed_budget_1p.cpp)
 
 # The control step allocates nothing after initialisation: counted through malloc hooks, which
 # the sanitizers' own allocators would hide, so only in the plain build.

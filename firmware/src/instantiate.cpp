@@ -3,6 +3,7 @@
 // -fno-rtti) is what proves the headers are warning-free for float and double.
 #include "ntrfc/controller.hpp"
 #include "ntrfc/deadband.hpp"
+#include "ntrfc/fixed.hpp"
 #include "ntrfc/fma.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "ntrfc/joint_servo.hpp"
@@ -13,12 +14,15 @@ namespace ntrfc {
 // The 1P device: one Cartesian axis, one prismatic joint.
 template class NtrfcController<float, IdentityKinematics<float, 1>>;
 template class NtrfcController<double, IdentityKinematics<double, 1>>;
+template class NtrfcController<Q20, IdentityKinematics<Q20, 1>>;  // fixed point (fixed.hpp)
+template class NtrfcController<Q16, IdentityKinematics<Q16, 1>>;
 // Six decoupled axes: the same law and tick at full Cartesian size.
 template class NtrfcController<float, IdentityKinematics<float, 6>>;
 template class NtrfcController<double, IdentityKinematics<double, 6>>;
 
 template class WrenchConditioner<float, 6>;
 template class WrenchConditioner<double, 6>;
+template class WrenchConditioner<Q20, 6>;
 template NtrfcRates<float, 6> ntrfc_law(const NtrfcLawParams<float, 6>&, const Cartesian<float, 6>&,
                                         const Cartesian<float, 6>&);
 template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,

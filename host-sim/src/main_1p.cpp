@@ -125,7 +125,7 @@ std::string trace_csv(const Trace1P& tr) {
 std::string summary_json(const Scenario1P& s, const Summary1P& r) {
   std::ostringstream o;
   o << "{\"scenario\": \"" << s.source << "\", \"scalar\": \""
-    << (s.scalar == ScalarKind::kFloat ? "float" : "double") << "\", \"k_F\": " << json_number(s.k_F)
+    << to_string(s.scalar) << "\", \"k_F\": " << json_number(s.k_F)
     << ", \"contacted\": " << (r.contacted ? "true" : "false")
     << ", \"t_contact_s\": " << json_number(r.contacted ? r.t_contact_s : NAN)
     << ", \"f_Mss_N\": " << json_number(r.contacted ? r.f_Mss_N : NAN)
@@ -140,12 +140,12 @@ std::string summary_json(const Scenario1P& s, const Summary1P& r) {
     << ", \"stable\": " << (r.stable ? "true" : "false")
     << ", \"separations\": " << r.separations
     << ", \"max_pull_N\": " << json_number(r.max_pull_N)
-    << ", \"held_ticks\": " << r.held_ticks << "}";
+    << ", \"held_ticks\": " << r.held_ticks << ", \"fixed_overflows\": " << r.fixed_overflows << "}";
   return o.str();
 }
 
 void print_summary(const Scenario1P& s, const Summary1P& r) {
-  std::printf("scenario          %s (%s core)\n", s.source.c_str(), s.scalar == ScalarKind::kFloat ? "float" : "double");
+  std::printf("scenario          %s (%s core)\n", s.source.c_str(), to_string(s.scalar));
   std::printf("k_F               %.6g m/(N s)\n", s.k_F);
   if (!r.contacted) {
     std::printf("contact           none in %.3g s (final L_A %.6g m)\n", s.duration_s, r.L_A_final_m);

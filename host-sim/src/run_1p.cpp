@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "ntrfc/controller.hpp"
+#include "ntrfc/fixed.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "ntrfc/sim/devices_1p.hpp"
@@ -34,6 +35,7 @@ Summary1P run(const Scenario1P& s, Trace1P* trace, std::vector<double>& f_M) {
   PlantForceSensor1P<Scalar> ft(plant);
   PlantActuator1P<Scalar> actuator(plant);
 
+  reset_fixed_overflows();
   Controller controller;
   if (controller.configure(controller_params<Scalar>(s)) != ConfigStatus::kOk) return sum;
   hal::ControlTick<Controller, Scalar> tick(controller, master, ft, actuator);
@@ -66,6 +68,7 @@ Summary1P run(const Scenario1P& s, Trace1P* trace, std::vector<double>& f_M) {
     plant.advance(actuator.f_A_N(), dt);
   }
   tick.stop();
+  sum.fixed_overflows = fixed_overflows();
 
   // Steady state of Eq. 8, with the shrinking deadband shifting the force by its half-width.
   const double q = s.op.rate_mps / s.k_F;
@@ -111,20 +114,31 @@ std::vector<double> free_step(const Scenario1P& s, double step_m, double duratio
   return y;
 }
 
+/// Calls f with a value of the scenario's scalar type (its value is not used).
+template <class Fn>
+auto with_scalar(ScalarKind k, Fn&& f) {
+  switch (k) {
+    case ScalarKind::kFloat: return f(float{});
+    case ScalarKind::kQ20: return f(Q20{});
+    case ScalarKind::kQ16: return f(Q16{});
+    case ScalarKind::kDouble: break;
+  }
+  return f(double{});
+}
+
 }  // namespace
 
 std::vector<double> free_motion_step_firmware(const Scenario1P& s, double step_m, double duration_s) {
-  return s.scalar == ScalarKind::kFloat ? free_step<float>(s, step_m, duration_s)
-                                        : free_step<double>(s, step_m, duration_s);
+  return with_scalar(s.scalar, [&](auto x) { return free_step<decltype(x)>(s, step_m, duration_s); });
 }
 
 Summary1P run_1p_force(const Scenario1P& s, std::vector<double>& f_M) {
-  return s.scalar == ScalarKind::kFloat ? run<float>(s, nullptr, f_M) : run<double>(s, nullptr, f_M);
+  return with_scalar(s.scalar, [&](auto x) { return run<decltype(x)>(s, nullptr, f_M); });
 }
 
 Summary1P run_1p(const Scenario1P& s, Trace1P* trace) {
   std::vector<double> f_M;
-  return s.scalar == ScalarKind::kFloat ? run<float>(s, trace, f_M) : run<double>(s, trace, f_M);
+  return with_scalar(s.scalar, [&](auto x) { return run<decltype(x)>(s, trace, f_M); });
 }
 
 }  // namespace ntrfc::sim

@@ -65,10 +65,12 @@ const std::vector<Field>& fields() {
        [](Scenario1P& s, const std::string& v) {
          if (v == "double") s.scalar = ScalarKind::kDouble;
          else if (v == "float") s.scalar = ScalarKind::kFloat;
+         else if (v == "q20") s.scalar = ScalarKind::kQ20;
+         else if (v == "q16") s.scalar = ScalarKind::kQ16;
          else return false;
          return true;
        },
-       "\"double\" or \"float\""},
+       "\"double\", \"float\", \"q20\" or \"q16\""},
   };
   return f;
 }
@@ -98,6 +100,16 @@ std::string read_field(const Field& f, const toml::node& node, Scenario1P& s) {
 }
 
 }  // namespace
+
+const char* to_string(ScalarKind k) {
+  switch (k) {
+    case ScalarKind::kDouble: return "double";
+    case ScalarKind::kFloat: return "float";
+    case ScalarKind::kQ20: return "q20";
+    case ScalarKind::kQ16: return "q16";
+  }
+  return "?";
+}
 
 std::vector<std::string> scenario_1p_fields() {
   std::vector<std::string> out;

@@ -91,7 +91,7 @@ TEST(Board1P, AnAmplifierFallingSilentDuringBringUpIsAFaultAndTheBoardShutsDown)
   ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
   EXPECT_EQ(lab.board->fault_reason(), "servo amplifiers: SDO timeout (joint 0)");
   EXPECT_LE(k, 50 + 2);
-  for (int k = 0; k < 100; ++k) lab.tick();
+  for (int i = 0; i < 100; ++i) lab.tick();
   EXPECT_TRUE(lab.board->done());
 }
 

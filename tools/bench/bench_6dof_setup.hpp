@@ -6,6 +6,7 @@
 #include <kdl/chain.hpp>
 
 #include "ntrfc/controller.hpp"
+#include "ntrfc/merlin_lab.hpp"
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 
@@ -13,13 +14,7 @@ namespace bench {
 
 template <class S>
 typename ntrfc::SerialChainKinematics<S, 6>::Config merlin_config() {
-  using namespace ntrfc;
-  typename SerialChainKinematics<S, 6>::Config c;
-  c.chain = merlin_mr6500<S>();
-  c.T_F_T = from_xyz_rpy<S>(Vec3<S>(S(-0.2), S(0.08), S(0.02)), Vec3<S>(S(0.2), S(-0.1), S(0.4)));
-  c.payload_mass_kg = S(1.2);
-  c.payload_com_S = Vec3<S>(S(0), S(0), S(0.08));
-  return c;
+  return ntrfc::merlin_lab_config<S>();
 }
 
 template <class S>

@@ -115,6 +115,7 @@ class NtrfcController {
   bool reset(const JointVec& theta_A) {
     if (!configured_ || !all_finite(theta_A)) return false;
     theta_C_ = theta_A;
+    remainder_.fill(0);
     xdot_cmd_prev_.setZero();
     accel_M_.setZero();
     accel_primed_ = false;
@@ -168,11 +169,20 @@ class NtrfcController {
     accel_primed_ = true;
 
     // Integrate, then clamp to the limits (widened to include theta_C itself, so a command
-    // never jumps); the rate sent on is the one actually integrated.
-    const JointVec next = (theta_C_ + thetadot * params_.dt_s)
-                              .cwiseMax(params_.theta_min.cwiseMin(theta_C_))
+    // never jumps). The rate sent on is the commanded one, or on a clamped joint the one
+    // actually integrated (a position difference: on a fixed-point scalar it would be
+    // quantised to one resolution step per period, so it is not used where not needed).
+    const JointVec integrated = integrate_rate(theta_C_, thetadot, params_.dt_s, remainder_);
+    const JointVec next = integrated.cwiseMax(params_.theta_min.cwiseMin(theta_C_))
                               .cwiseMin(params_.theta_max.cwiseMax(theta_C_));
-    out.thetadot_C = (next - theta_C_) / params_.dt_s;
+    for (int i = 0; i < kJoints; ++i) {
+      if (next(i) == integrated(i)) {
+        out.thetadot_C(i) = thetadot(i);
+      } else {
+        out.thetadot_C(i) = (next(i) - theta_C_(i)) / params_.dt_s;
+        remainder_[static_cast<std::size_t>(i)] = 0;
+      }
+    }
     theta_C_ = next;
 
     out.theta_C = theta_C_;
@@ -210,6 +220,7 @@ class NtrfcController {
   WrenchConditioner<Scalar, kCart> fma_;
   Params params_{};
   JointVec theta_C_ = JointVec::Zero();
+  std::array<std::int64_t, static_cast<std::size_t>(kJoints)> remainder_{};  ///< fixed-point integration carry (integrate_rate)
   CartVec xdot_cmd_prev_ = CartVec::Zero();
   CartVec accel_M_ = CartVec::Zero();
   bool accel_primed_ = false;

@@ -63,9 +63,9 @@ class ResolvedRate {
 
   /// Forget the warm-start vectors (e.g. at enable).
   void reset() {
-    v_min_.setConstant(Scalar(1) / std::sqrt(Scalar(N)));
+    v_min_.setConstant(Scalar(1) / scalar_sqrt(Scalar(N)));
     v_max_ = v_min_;
-    u_min_.setConstant(Scalar(1) / std::sqrt(Scalar(6)));
+    u_min_.setConstant(Scalar(1) / scalar_sqrt(Scalar(6)));
     warm_ = false;
   }
 
@@ -81,7 +81,7 @@ class ResolvedRate {
       const Scalar r = tel_.sigma_min / eps;
       lambda2 = (Scalar(1) - r * r) * p_.lambda_max * p_.lambda_max;
     }
-    tel_.lambda = std::sqrt(lambda2);
+    tel_.lambda = scalar_sqrt(lambda2);
 
     if constexpr (N == 6) {
       if (lambda2 == Scalar(0) && lu_ok) {
@@ -137,7 +137,7 @@ class ResolvedRate {
       }
       u_min_ = v;
       const Scalar l = v.dot(G * v);  // Rayleigh quotient >= lambda_min(G)
-      smin = std::sqrt(l > Scalar(0) ? l : Scalar(0));
+      smin = scalar_sqrt(l > Scalar(0) ? l : Scalar(0));
     }
     // Power iteration on J^T J for sigma_max (telemetry: the condition number).
     for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
@@ -156,7 +156,7 @@ class ResolvedRate {
   ResolvedRateTelemetry<Scalar> tel_;
   FixedLu<Scalar, 6> lu_;
   VN v_min_ = VN::Zero(), v_max_ = VN::Zero();  ///< right singular vector estimates (N = 6)
-  V6 u_min_ = V6::Constant(Scalar(1) / std::sqrt(Scalar(6)));  ///< left, for N > 6
+  V6 u_min_ = V6::Constant(Scalar(1) / scalar_sqrt(Scalar(6)));  ///< left, for N > 6
   bool warm_ = false;
 };
 

@@ -6,7 +6,10 @@
 //   - Every type is fixed-size: sizes are template parameters, no heap.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -30,6 +33,14 @@ using Joints = Vec<Scalar, NJoint>;
 inline bool is_finite(float x) { return std::isfinite(x); }
 inline bool is_finite(double x) { return std::isfinite(x); }
 
+/// Square root of a core scalar: std::sqrt for float and double, the scalar's own (found by
+/// argument-dependent lookup) for a fixed-point type.
+template <class Scalar>
+Scalar scalar_sqrt(Scalar x) {
+  using std::sqrt;
+  return sqrt(x);
+}
+
 /// True if every element of v is finite.
 template <class Derived>
 bool all_finite(const Eigen::MatrixBase<Derived>& v) {
@@ -50,6 +61,15 @@ Scalar scale_to_rate_limits(Vec<Scalar, N>& thetadot, const Vec<Scalar, N>& thet
   }
   thetadot *= scale;
   return scale;
+}
+
+/// The integration of a commanded rate over one period: theta + rate dt. Floating point as
+/// written; a fixed-point scalar overloads it (fixed.hpp) with the remainder of each product
+/// carried to the next tick, so that rates below one resolution step per tick still integrate.
+template <class Scalar, int N>
+Vec<Scalar, N> integrate_rate(const Vec<Scalar, N>& theta, const Vec<Scalar, N>& rate, Scalar dt,
+                              std::array<std::int64_t, static_cast<std::size_t>(N)>& /*remainder*/) {
+  return theta + rate * dt;
 }
 
 }  // namespace ntrfc

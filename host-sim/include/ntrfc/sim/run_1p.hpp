@@ -2,6 +2,7 @@
 // behind the simulated devices, the plant integrated between ticks.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "ntrfc/sim/metrics.hpp"
@@ -28,6 +29,7 @@ struct Summary1P {
   int separations = 0;          ///< times contact was lost (unilateral wall)
   double max_pull_N = 0;        ///< largest f_M > 0 (the environment pulling), 0 if never
   int held_ticks = 0;           ///< ticks where the controller held (invalid input)
+  std::uint32_t fixed_overflows = 0;  ///< fixed-point saturations during the run (fixed-point scalars)
 };
 
 /// Runs the scenario. `trace` (optional) receives every tick.

@@ -12,7 +12,10 @@
 
 namespace ntrfc::sim {
 
-enum class ScalarKind { kDouble, kFloat };
+/// Which instantiation of the firmware core runs: IEEE double or float, or fixed point Q11.20 or
+/// Q15.16 (firmware/include/ntrfc/fixed.hpp).
+enum class ScalarKind { kDouble, kFloat, kQ20, kQ16 };
+const char* to_string(ScalarKind k);
 
 struct Scenario1P {
   std::string source;  ///< the file it came from, for messages
