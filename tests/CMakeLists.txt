@@ -18,7 +18,8 @@ ntrfc_test(test_firmware
   firmware/test_fma.cpp
   firmware/test_numerics.cpp
   firmware/test_fixed.cpp
-  firmware/test_fixed_6dof.cpp)
+  firmware/test_fixed_6dof.cpp
+  firmware/test_supervisor.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)

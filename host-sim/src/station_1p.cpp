@@ -30,6 +30,7 @@ Station1P::Station1P(const board::BoardConfig& board, const Scenario1P& scenario
       ft_(buses.ft, board.ft_base_id, station_ft_calibration()) {
   plant_.set_state(scenario.initial_L_A_m, 0.0);
   drive_.set_ideal_tracking(false);
+  ft_.set_noise(2, 12345);  // +-2 mN of gauge noise
   drive_.set_position_counts(zero_counts_ + static_cast<std::int32_t>(std::lround(plant_.L_A() * counts_per_m_)));
 }
 

@@ -57,7 +57,41 @@ Board1P::Controller::Params params_of(const BoardConfig& c) {
   p.theta_min(0) = c.joints[0].min;
   p.theta_max(0) = c.joints[0].max;
   p.thetadot_max(0) = c.joints[0].max_rate;
+  p.thetaddot_max(0) = c.thetaddot_max;
+  p.xddot_M_max(0) = c.xddot_max;
   return p;
+}
+
+Board1P::Sup::Limits supervisor_limits_of(const BoardConfig& c) {
+  Board1P::Sup::Limits l;
+  l.dt_s = c.period_s();
+  l.hold_ramp_s = c.hold_ramp_ms * 1e-3;
+  l.master_timeout_ticks = static_cast<std::uint16_t>(c.ticks(c.master_timeout_ms));
+  l.ft_stale_ticks = static_cast<std::uint16_t>(c.ft_stale_ticks);
+  l.ft_frozen_ticks = static_cast<std::uint16_t>(c.ticks(c.ft_frozen_ms));
+  l.ft_range(0) = c.ft_range;
+  l.overruns_in_row = static_cast<std::uint16_t>(c.overruns_in_row);
+  l.theta_min(0) = c.joints[0].min;
+  l.theta_max(0) = c.joints[0].max;
+  l.thetadot_max(0) = c.joints[0].max_rate;
+  l.following_error_max(0) = c.following_error_max;
+  l.contact_force_max = c.contact_force_max;
+  return l;
+}
+
+ServoCondition servo_condition_of(const hal::ServoAmplifiers<double, 1>& a) {
+  if (a.phase() != hal::ServoPhase::kFault) return a.phase() == hal::ServoPhase::kEnabled ? ServoCondition::kOk : ServoCondition::kNotEnabled;
+  switch (a.fault()) {
+    case hal::ServoFault::kHeartbeatLost: return ServoCondition::kHeartbeatLost;
+    case hal::ServoFault::kEmcy: return ServoCondition::kEmcy;
+    case hal::ServoFault::kUnexpectedState: return ServoCondition::kUnexpectedState;
+    case hal::ServoFault::kBusOff: return ServoCondition::kBusOff;
+    default: return ServoCondition::kOtherFault;
+  }
+}
+
+LinkStatus link_of(hal::DeviceStatus s) {
+  return s == hal::DeviceStatus::kOk ? LinkStatus::kOk : s == hal::DeviceStatus::kStale ? LinkStatus::kStale : LinkStatus::kFault;
 }
 
 }  // namespace
@@ -92,7 +126,8 @@ Board1P::Board1P(const BoardConfig& config, Buses buses)
       cal_reader_(buses.ft, config.ft_base_id, static_cast<std::uint16_t>(config.ticks(config.response_timeout_ms))),
       master6_(buses.master, config.master_base_id, static_cast<std::uint16_t>(config.ticks(config.master_timeout_ms))),
       master_(master6_, config.master_axis),
-      tick_(controller_, master_, ft_, amps_) {
+      tick_(controller_, master_, ft_, amps_),
+      sup_(supervisor_limits_of(config)) {
   if (controller_.configure(params_of(config_)) != ConfigStatus::kOk) {
     fail("controller refused the configuration (ntrfc/servo_pd/joint limits)");
     return;
@@ -174,6 +209,9 @@ void Board1P::enabling() {
     hal::JointCommand<Scalar, 1> hold;
     hold.theta_C = controller_.theta_C();
     amps_.write_command(hold);
+    out_.theta_C = controller_.theta_C();
+    sup_.enable();
+    sup_.drives_enabled();
     phase_ = BoardPhase::kRunning;
     phase_ticks_ = 0;
     return;
@@ -184,9 +222,58 @@ void Board1P::enabling() {
     fail(std::string("servo amplifiers: ") + hal::to_string(amps_.fault()) + " while enabling");
 }
 
+hal::DeviceStatus Board1P::step_supervised() {
+  // Read every device (the same order as ControlTick), then let the supervisor decide.
+  Controller::Inputs in;
+  const hal::DeviceStatus ms = master_.read_rate(in.xdot_C);
+  const hal::DeviceStatus fs = ft_.read_wrench(in.F_S);
+  hal::JointState<Scalar, 1> st;
+  const hal::DeviceStatus js = amps_.read_state(st);
+  in.theta_A = st.theta_A;
+  in.thetadot_A = st.thetadot_A;
+
+  Sup::Inputs si;
+  si.xdot_C = in.xdot_C;
+  si.F_S = in.F_S;
+  si.F_M = out_.F_M;
+  si.theta_A = st.theta_A;
+  si.thetadot_A = st.thetadot_A;
+  si.theta_C = out_.theta_C;
+  si.master = link_of(ms);
+  si.ft = link_of(fs);
+  si.servo = servo_condition_of(amps_);
+  const hal::CanBusState bus = buses_.amps.state();
+  si.bus = bus == hal::CanBusState::kBusOff ? BusCondition::kBusOff
+           : bus == hal::CanBusState::kErrorPassive ? BusCondition::kErrorPassive : BusCondition::kErrorActive;
+  si.overran = overran_;
+  in.xdot_C = sup_.update(si);
+
+  // The supervisor owns the master link's validity (it ramps the command down); the controller
+  // still holds on a stale joint or F/T reading, and holds theta_C when the supervisor stops.
+  in.master_ok = true;
+  in.ft_ok = fs == hal::DeviceStatus::kOk;
+  in.joints_ok = js == hal::DeviceStatus::kOk;
+  in.hold = sup_.stop_motion();
+  controller_.step(in, out_);
+  if (sup_.quick_stop()) return hal::DeviceStatus::kFault;
+  hal::JointCommand<Scalar, 1> cmd;
+  cmd.theta_C = out_.theta_C;
+  cmd.thetadot_C = out_.thetadot_C;
+  cmd.effort = out_.effort;
+  amps_.write_command(cmd);
+  return hal::DeviceStatus::kOk;
+}
+
 void Board1P::running() {
-  const auto& out = tick_.tick();
+  const bool stopped = step_supervised() == hal::DeviceStatus::kFault;
   ++running_ticks_;
+  if (stopped) {
+    // Controlled stop: theta_C held (this tick's step integrated nothing), quick stop now.
+    amps_.quick_stop();
+    stop_tick_ = ticks_;
+    return fail(std::string("supervisor: ") + to_string(sup_.last_reason()));
+  }
+  const auto& out = out_;
   if (out.status != StepStatus::kRunning) {
     ++held_steps_;  // an input was stale or invalid: the step held theta_C and measured nothing
   } else {
@@ -199,8 +286,6 @@ void Board1P::running() {
     F(config_.master_axis < 3 ? config_.master_axis : 0) = out.F_M(0);
     master6_.write_reflection(F);
   }
-  if (amps_.phase() == hal::ServoPhase::kFault)
-    return fail(std::string("servo amplifiers: ") + hal::to_string(amps_.fault()) + " (joint " + std::to_string(amps_.fault_joint()) + ")");
   const bool time_up = config_.duration_s > 0 && static_cast<double>(running_ticks_) * config_.period_s() >= config_.duration_s;
   if (stop_requested_ || time_up) {
     amps_.quick_stop();

@@ -209,7 +209,7 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   BoardConfig c;
   c.source = path;
   Reader r;
-  static const std::set<std::string> kSections = {"board", "can", "servo", "joint", "ntrfc", "servo_pd", "ft", "master", "log"};
+  static const std::set<std::string> kSections = {"board", "can", "servo", "joint", "ntrfc", "servo_pd", "ft", "master", "supervisor", "log"};
   for (const auto& [k, v] : doc)
     if (!kSections.count(std::string(k.str()))) r.fail(std::string(k.str()), "unknown section");
 
@@ -327,6 +327,17 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   r.integer(m, "master", "axis", c.master_axis, 0, 5);
   r.boolean(m, "master", "reflect", c.master_reflect);
   r.unknown(m, "master");
+
+  const toml::table* su = r.ok() ? r.table(doc, "supervisor") : nullptr;
+  r.number(su, "supervisor", "contact_force_max", c.contact_force_max, 1e-3, 1e5);
+  r.number(su, "supervisor", "following_error_max", c.following_error_max, 1e-6, 10);
+  r.number(su, "supervisor", "ft_range", c.ft_range, 1e-3, 1e6);
+  r.integer(su, "supervisor", "ft_frozen_ms", c.ft_frozen_ms, 1, 60000);
+  r.integer(su, "supervisor", "overruns_in_row", c.overruns_in_row, 1, 1000);
+  r.integer(su, "supervisor", "hold_ramp_ms", c.hold_ramp_ms, 1, 10000);
+  r.number(su, "supervisor", "xddot_max", c.xddot_max, 1e-6, 1e6);
+  r.number(su, "supervisor", "thetaddot_max", c.thetaddot_max, 1e-6, 1e6);
+  r.unknown(su, "supervisor");
 
   const toml::table* lg = r.ok() ? r.table(doc, "log") : nullptr;
   r.text(lg, "log", "pcap", c.log_pcap);

@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
   std::int64_t deadline = now_ns();
   std::uint64_t overruns = 0, resyncs = 0, logged = 0;
   std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
+  bool last_overran = false;
   const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
   for (std::uint64_t k = 0; k < max_ticks && !b.done(); ++k) {
     deadline += period_ns;
@@ -147,10 +148,12 @@ int main(int argc, char** argv) {
     const std::int64_t woke = now_ns();
     if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
     if (g_stop) b.request_stop();
+    b.set_overran(last_overran);
     b.tick();
     const std::int64_t end = now_ns();
     if (end - woke > max_tick_ns) max_tick_ns = end - woke;
-    if (end > deadline + period_ns) {
+    last_overran = end > deadline + period_ns;
+    if (last_overran) {
       ++overruns;
       // Far behind (stopped in a debugger, a long preemption): start again from now rather than
       // run a burst of late ticks.
@@ -177,12 +180,14 @@ int main(int argc, char** argv) {
     std::printf(
         "{\"phase\": \"%s\", \"fault\": \"%s\", \"ticks\": %llu, \"running_ticks\": %llu, \"held_steps\": %llu, "
         "\"overruns\": %llu, \"resyncs\": %llu, \"max_wake_late_us\": %.1f, \"max_tick_us\": %.1f, \"sched_fifo\": %s, "
-        "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu}\n",
+        "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu, "
+        "\"supervisor\": \"%s\", \"supervisor_reason\": \"%s\", \"supervisor_transitions\": %u}\n",
         board::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
         static_cast<unsigned long long>(b.running_ticks()), static_cast<unsigned long long>(b.held_steps()),
         static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(resyncs), max_wake_late_ns * 1e-3,
         max_tick_ns * 1e-3, fifo ? "true" : "false", b.xdot_C(), b.k_F(), mean_f, expected,
-        static_cast<unsigned long long>(logged));
+        static_cast<unsigned long long>(logged), to_string(b.supervisor().state()), to_string(b.supervisor().last_reason()),
+        b.supervisor().transitions());
   } else {
     std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
                 board::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),

@@ -43,6 +43,7 @@ enum class StepStatus : std::uint8_t {
   kNotConfigured,     ///< step() before a successful configure() and reset()
   kHoldInvalidInput,  ///< an input was flagged invalid or was NaN/Inf: theta_C held
   kHoldSolveFailed,   ///< resolved rate failed or produced a non-finite rate: theta_C held
+  kHoldSupervisor,    ///< the supervisor stopped the arm (fault, emergency stop, disabled)
 };
 
 template <class Scalar, int NCart, int NJoint>
@@ -54,6 +55,14 @@ struct NtrfcParams {
   Joints<Scalar, NJoint> theta_min = Joints<Scalar, NJoint>::Constant(-std::numeric_limits<Scalar>::max());
   Joints<Scalar, NJoint> theta_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
   Joints<Scalar, NJoint> thetadot_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
+  /// Joint acceleration limit: the change of the joint-rate vector per tick is scaled down
+  /// (direction kept) so that no joint changes faster.
+  Joints<Scalar, NJoint> thetaddot_max = Joints<Scalar, NJoint>::Constant(std::numeric_limits<Scalar>::max());
+  /// Cartesian speed limit on the summed command xdot_M (the vector is scaled, direction kept).
+  Cartesian<Scalar, NCart> xdot_M_max = Cartesian<Scalar, NCart>::Constant(std::numeric_limits<Scalar>::max());
+  /// Rate-of-change limit on the summed command xdot_M, per axis (m/s^2, rad/s^2): a step from
+  /// the operator becomes a ramp, never a jerk.
+  Cartesian<Scalar, NCart> xddot_M_max = Cartesian<Scalar, NCart>::Constant(std::numeric_limits<Scalar>::max());
 };
 
 template <class Scalar, int NCart, int NJoint>
@@ -65,6 +74,7 @@ struct NtrfcInputs {
   bool master_ok = false;
   bool ft_ok = false;
   bool joints_ok = false;
+  bool hold = false;  ///< the supervisor's stop: theta_C held, nothing integrated
 };
 
 template <class Scalar, int NCart, int NJoint>
@@ -100,8 +110,11 @@ class NtrfcController {
     if (!p.fma.valid()) return ConfigStatus::kBadFma;
     if (!p.servo.valid()) return ConfigStatus::kBadServoGains;
     for (int i = 0; i < kJoints; ++i) {
-      if (!(p.theta_min(i) <= p.theta_max(i)) || !(p.thetadot_max(i) > Scalar(0)))
+      if (!(p.theta_min(i) <= p.theta_max(i)) || !(p.thetadot_max(i) > Scalar(0)) || !(p.thetaddot_max(i) > Scalar(0)))
         return ConfigStatus::kBadJointLimits;
+    }
+    for (int i = 0; i < kCart; ++i) {
+      if (!(p.xdot_M_max(i) > Scalar(0)) || !(p.xddot_M_max(i) > Scalar(0))) return ConfigStatus::kBadLaw;
     }
     if (!fma_.configure(p.fma, p.dt_s)) return ConfigStatus::kBadFma;
     params_ = p;
@@ -119,6 +132,8 @@ class NtrfcController {
     xdot_cmd_prev_.setZero();
     accel_M_.setZero();
     accel_primed_ = false;
+    xdot_M_prev_.setZero();
+    thetadot_prev_.setZero();
     fma_.reset();
     kin_.reset();
     armed_ = true;
@@ -140,6 +155,10 @@ class NtrfcController {
     const bool joints_valid = in.joints_ok && all_finite(in.theta_A) && all_finite(in.thetadot_A);
     const bool inputs_valid = joints_valid && in.master_ok && in.ft_ok && all_finite(in.xdot_C) &&
                               all_finite(in.F_S);
+    if (in.hold) {
+      hold(in, joints_valid, out, StepStatus::kHoldSupervisor);
+      return;
+    }
     if (!inputs_valid) {
       hold(in, joints_valid, out, StepStatus::kHoldInvalidInput);
       return;
@@ -148,7 +167,15 @@ class NtrfcController {
     kin_.update(in.theta_A);
     const CartVec F_S = fma_.step(kin_.compensate_payload(in.F_S, accel_M_));
     out.F_M = kin_.wrench_to_control_frame(F_S);
-    const NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
+    NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
+    // Limits on the summed command: its speed, then its change per tick.
+    scale_to_rate_limits<Scalar, kCart>(rates.xdot_M, params_.xdot_M_max);
+    for (int i = 0; i < kCart; ++i) {
+      const Scalar dmax = params_.xddot_M_max(i) * params_.dt_s;
+      const Scalar d = rates.xdot_M(i) - xdot_M_prev_(i);
+      if (d > dmax) rates.xdot_M(i) = xdot_M_prev_(i) + dmax;
+      else if (d < -dmax) rates.xdot_M(i) = xdot_M_prev_(i) - dmax;
+    }
 
     JointVec thetadot;
     const bool solved = kin_.joint_rates(rates.xdot_M, params_.thetadot_max, thetadot);
@@ -158,6 +185,12 @@ class NtrfcController {
       hold(in, joints_valid, out, StepStatus::kHoldSolveFailed);
       return;
     }
+    // Joint acceleration: scale the change of the rate vector so that no joint exceeds its limit.
+    JointVec dthetadot = thetadot - thetadot_prev_;
+    JointVec dmax = params_.thetaddot_max * params_.dt_s;
+    scale_to_rate_limits<Scalar, kJoints>(dthetadot, dmax);
+    thetadot = thetadot_prev_ + dthetadot;
+    xdot_M_prev_ = rates.xdot_M;
     // The operator's commanded acceleration, for the optional inertial compensation next tick.
     // Not that of xdot_M: xdot_M depends on F_M, and feeding its derivative back into F_M is a
     // loop of gain m |K_F| / dt (10 for 1 kg, K_F = -0.01, 1 kHz), unstable above 1.
@@ -184,6 +217,7 @@ class NtrfcController {
       }
     }
     theta_C_ = next;
+    thetadot_prev_ = out.thetadot_C;
 
     out.theta_C = theta_C_;
     out.xdot_F = rates.xdot_F;
@@ -204,7 +238,10 @@ class NtrfcController {
  private:
   /// No new motion: theta_C stays where it is and the servo holds it. With untrustworthy joint
   /// readings the effort is zero rather than computed from them.
-  void hold(const Inputs& in, bool joints_valid, Outputs& out, StepStatus why) const {
+  /// After a hold the next motion starts from rest (the rate limits ramp it up again).
+  void hold(const Inputs& in, bool joints_valid, Outputs& out, StepStatus why) {
+    xdot_M_prev_.setZero();
+    thetadot_prev_.setZero();
     out.theta_C = theta_C_;
     out.F_M.setZero();
     if (joints_valid) {
@@ -223,6 +260,8 @@ class NtrfcController {
   std::array<std::int64_t, static_cast<std::size_t>(kJoints)> remainder_{};  ///< fixed-point integration carry (integrate_rate)
   CartVec xdot_cmd_prev_ = CartVec::Zero();
   CartVec accel_M_ = CartVec::Zero();
+  CartVec xdot_M_prev_ = CartVec::Zero();    ///< the summed command last tick (rate-of-change limit)
+  JointVec thetadot_prev_ = JointVec::Zero();  ///< the joint rates last tick (acceleration limit)
   bool accel_primed_ = false;
   bool configured_ = false;
   bool armed_ = false;

@@ -23,6 +23,17 @@ class AtiFtEmulator {
   void set_wrench(const Eigen::Matrix<double, 6, 1>& w) { wrench_ = w; }
   void set_offset(const Eigen::Matrix<double, 6, 1>& sg_offset) { offset_ = sg_offset; }
   void set_silent(bool s) { silent_ = s; }
+  /// Gauge noise: each reading adds an independent integer in [-counts, counts] to each gauge
+  /// (a real sensor's counts always move; the frozen-sensor watchdog relies on it). Seeded.
+  void set_noise(int counts, std::uint32_t seed) {
+    noise_ = counts;
+    rng_ = seed ? seed : 1u;
+  }
+  /// Answer every request with the gauges of the moment of freezing (a stuck converter).
+  void set_frozen(bool f) {
+    if (f && !frozen_) frozen_gauges_ = gauges();
+    frozen_ = f;
+  }
   std::uint32_t requests() const { return requests_; }
 
   void poll() {
@@ -33,7 +44,7 @@ class AtiFtEmulator {
       if (op == hal::ati::kReadSgA) {
         ++requests_;
         hal::CanFrame a, b;
-        hal::ati::sg_frames(base_, gauges(), a, b);
+        hal::ati::sg_frames(base_, frozen_ ? frozen_gauges_ : gauges(), a, b);
         bus_.send(a);
         bus_.send(b);
       } else if (op == hal::ati::kReadMatrixRowA && f.len == 1 && f.data[0] < 6) {
@@ -62,7 +73,7 @@ class AtiFtEmulator {
     const Eigen::Matrix<double, 6, 1> sg = C_.partialPivLu().solve(counts) + offset_;
     hal::ati::StrainGauges s;
     for (int i = 0; i < 6; ++i) {
-      double v = std::round(sg(i));
+      double v = std::round(sg(i)) + static_cast<double>(next_noise());
       if (v > 32767 || v < -32768) {
         s.status |= hal::ati::kStatusAnyError;  // saturated gauge
         v = v > 0 ? 32767 : -32768;
@@ -79,7 +90,18 @@ class AtiFtEmulator {
   Eigen::Matrix<double, 6, 1> wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> offset_ = Eigen::Matrix<double, 6, 1>::Zero();
   std::uint32_t requests_ = 0;
-  bool silent_ = false;
+  int next_noise() const {
+    if (noise_ <= 0) return 0;
+    rng_ ^= rng_ << 13;  // xorshift32
+    rng_ ^= rng_ >> 17;
+    rng_ ^= rng_ << 5;
+    return static_cast<int>(rng_ % static_cast<std::uint32_t>(2 * noise_ + 1)) - noise_;
+  }
+
+  bool silent_ = false, frozen_ = false;
+  int noise_ = 0;
+  mutable std::uint32_t rng_ = 1;
+  hal::ati::StrainGauges frozen_gauges_{};
 };
 
 }  // namespace ntrfc::sim

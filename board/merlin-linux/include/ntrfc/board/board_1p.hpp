@@ -7,8 +7,11 @@
 // tick() is called once per control period, in every phase:
 //   kBringUp      NMT reset, boot-up, SDO configuration; the F/T calibration read (if "bus")
 //   kEnabling     enable sequence with target = actual
-//   kRunning      ControlTick::tick() (read master, F/T, joints -> NTRFC step -> targets + SYNC),
-//                 force reflection to the master
+//   kRunning      read master, F/T, joints -> the supervisor (watchdogs, limits, the gated
+//                 command) -> NTRFC step -> targets + SYNC; force reflection to the master.
+//                 Holding (master link lost, CAN error-passive) keeps running with the command
+//                 ramped to zero; a supervisor fault is a controlled stop: theta_C held, quick
+//                 stop to the amplifiers, then kFault
 //   kStopping     quick stop held for a few ticks, then disable and NMT stop
 //   kStopped      done (clean)
 //   kFault        the amplifiers' fault (or the bring-up's): quick stop held, then shut down
@@ -27,6 +30,7 @@
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/identity_kinematics.hpp"
+#include "ntrfc/supervisor.hpp"
 
 namespace ntrfc::board {
 
@@ -46,6 +50,7 @@ class Board1P {
  public:
   using Scalar = double;
   using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
+  using Sup = Supervisor<Scalar, 1, 1>;
 
   struct Buses {
     hal::CanBus& amps;
@@ -60,6 +65,8 @@ class Board1P {
   void tick();
   /// Ask for a safe shutdown (SIGINT/SIGTERM, or the end of the configured duration).
   void request_stop() { stop_requested_ = true; }
+  /// The board's loop reports that the last tick missed its deadline.
+  void set_overran(bool overran) { overran_ = overran; }
 
   BoardPhase phase() const { return phase_; }
   bool done() const { return phase_ == BoardPhase::kStopped || (phase_ == BoardPhase::kFault && shut_down_); }
@@ -69,7 +76,10 @@ class Board1P {
   // Telemetry.
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t running_ticks() const { return running_ticks_; }
-  const Controller::Outputs& last() const { return tick_.last(); }
+  const Controller::Outputs& last() const { return out_; }
+  const Sup& supervisor() const { return sup_; }
+  /// The tick (since construction) at which the supervisor stopped the arm, or 0.
+  std::uint64_t stop_tick() const { return stop_tick_; }
   double xdot_C() const { return xdot_C_; }
   double k_F() const { return config_.k_F[0]; }
   /// Mean F_M over the last `window` steps that ran (not held; a ring of 1000), N.
@@ -83,6 +93,7 @@ class Board1P {
   void bring_up();
   void enabling();
   void running();
+  hal::DeviceStatus step_supervised();
   void stopping();
 
   BoardConfig config_;
@@ -94,10 +105,13 @@ class Board1P {
   hal::master_link::MasterLinkDevice<Scalar> master6_;
   hal::MasterAxis<Scalar> master_;
   Controller controller_;
-  hal::ControlTick<Controller, Scalar> tick_;
+  hal::ControlTick<Controller, Scalar> tick_;  // start-up (configure, arm at the measured position)
+  Sup sup_;
+  Controller::Outputs out_{};
 
   BoardPhase phase_ = BoardPhase::kBringUp;
-  bool calibrated_ = false, stop_requested_ = false, shut_down_ = false;
+  bool calibrated_ = false, stop_requested_ = false, shut_down_ = false, overran_ = false;
+  std::uint64_t stop_tick_ = 0;
   int phase_ticks_ = 0;
   std::string fault_reason_;
   std::uint64_t ticks_ = 0, running_ticks_ = 0, held_steps_ = 0, valid_steps_ = 0;

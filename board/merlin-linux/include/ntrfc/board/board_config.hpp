@@ -70,6 +70,16 @@ struct BoardConfig {
   int master_axis = 0;              ///< the master axis a 1-axis model reads
   bool master_reflect = true;       ///< send force reflection frames
 
+  // [supervisor] (firmware/include/ntrfc/supervisor.hpp)
+  double contact_force_max = 30;      ///< N: protective stop above
+  double following_error_max = 0.02; ///< |theta_C - theta_A| (rad or m)
+  double ft_range = 100;              ///< |F_S| at or beyond: the sensor is saturated (N)
+  int ft_frozen_ms = 500;
+  int overruns_in_row = 3;
+  int hold_ramp_ms = 100;             ///< master lost: command to zero within this
+  double xddot_max = 5;               ///< rate-of-change limit on the summed command (m/s^2 or rad/s^2)
+  double thetaddot_max = 10;          ///< joint acceleration limit (rad/s^2 or m/s^2)
+
   // [log]
   std::string log_pcap, log_candump;
 
