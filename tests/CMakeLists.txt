@@ -85,3 +85,6 @@ endif()
 add_test(NAME board_bad_input
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
                  ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+
+# Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
+ntrfc_test(test_fault_injection board/test_fault_injection_1p.cpp)

@@ -61,16 +61,18 @@ void Station1P::on_sync() {
   have_prev_target_ = true;
   const bool holding = drive_.operation_enabled() || drive_.state() == hal::cia402::State::kQuickStopActive;
   const double f_A = holding ? scenario_.kP * (target_m - plant_.L_A()) + scenario_.kD * (target_rate - plant_.Ldot_A()) : 0.0;
-  plant_.advance(f_A, dt_s_);
+  if (brake_) plant_.set_state(plant_.L_A(), 0.0);
+  else plant_.advance(f_A, dt_s_);
   drive_.set_position_counts(zero_counts_ + static_cast<std::int32_t>(std::lround(plant_.L_A() * counts_per_m_)));
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
-  w(board_.ft_axis) = plant_.contact_force();
+  w(board_.ft_axis) = plant_.contact_force() + ft_offset_N_;
   ft_.set_wrench(w);
   peak_force_N_ = std::fmax(peak_force_N_, std::fabs(plant_.contact_force()));
   send_command();
 }
 
 void Station1P::send_command() {
+  if (master_silent_) return;
   double lin[3] = {0, 0, 0}, ang[3] = {0, 0, 0};
   const double rate = scenario_.op.at(t_s());
   if (board_.master_axis < 3) lin[board_.master_axis] = rate;

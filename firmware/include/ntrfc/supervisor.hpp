@@ -123,7 +123,7 @@ struct SupervisorLimits {
 
   Scalar dt_s = Scalar(0.001);
   Scalar hold_ramp_s = Scalar(0.1);          ///< master lost: the command reaches zero within this
-  std::uint16_t master_timeout_ticks = 20;   ///< not OK for longer than this: holding
+  std::uint16_t master_timeout_ticks = 20;   ///< stale for longer than this (or the link's fault): holding
   std::uint16_t ft_stale_ticks = 5;          ///< F/T not OK (stale) for longer than this: fault
   std::uint16_t ft_frozen_ticks = 500;       ///< 0.5 s without change on an axis while moving
   Scalar ft_frozen_motion = Scalar(0.01);    ///< |thetadot_A| above which the arm "moves" (rad/s, m/s)
@@ -304,8 +304,10 @@ class Supervisor {
   }
 
   StopReason check_hold(const Inputs& in) {
-    master_bad_ = in.master != LinkStatus::kOk ? static_cast<std::uint16_t>(master_bad_ < 0xFFFF ? master_bad_ + 1 : master_bad_) : 0;
-    if (master_bad_ > lim_.master_timeout_ticks) return StopReason::kMasterTimeout;
+    // kFault: the link device has already timed out (it counts its own silence); kStale (no
+    // command yet, or a stale one) is counted here.
+    master_bad_ = in.master == LinkStatus::kStale ? static_cast<std::uint16_t>(master_bad_ < 0xFFFF ? master_bad_ + 1 : master_bad_) : 0;
+    if (in.master == LinkStatus::kFault || master_bad_ > lim_.master_timeout_ticks) return StopReason::kMasterTimeout;
     if (in.bus == BusCondition::kErrorPassive) return StopReason::kCanErrorPassive;
     return StopReason::kNone;
   }

@@ -52,6 +52,16 @@ class Station1P {
   double last_reflection_N() const { return last_reflection_N_; }
   double peak_contact_force_N() const { return peak_force_N_; }
 
+  // Fault injection (tests): the devices misbehave as hardware can.
+  Cia402DriveEmulator& drive_emulator() { return drive_; }
+  AtiFtEmulator& ft_emulator() { return ft_; }
+  /// The operator's station stops sending (cable pulled, station crashed).
+  void set_master_silent(bool s) { master_silent_ = s; }
+  /// Added to the force the sensor reports (a large value saturates its gauges).
+  void set_ft_offset_N(double f) { ft_offset_N_ = f; }
+  /// The joint is stuck: the plant does not move whatever the amplifier does.
+  void set_brake(bool b) { brake_ = b; }
+
  private:
   void on_sync();
   void send_command();
@@ -71,6 +81,8 @@ class Station1P {
   std::uint8_t seq_ = 0;
   std::uint64_t seq_count_ = 0, reflections_ = 0;
   double last_reflection_N_ = 0, peak_force_N_ = 0;
+  bool master_silent_ = false, brake_ = false;
+  double ft_offset_N_ = 0;
 };
 
 }  // namespace ntrfc::sim
