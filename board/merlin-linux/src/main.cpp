@@ -24,17 +24,25 @@
 #include "ntrfc/board/board_1p.hpp"
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
+#include "ntrfc/hal/clock.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-std::int64_t now_ns() {
-  timespec t{};
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return static_cast<std::int64_t>(t.tv_sec) * 1000000000LL + t.tv_nsec;
-}
+/// The board's clock (hal/clock.hpp): CLOCK_MONOTONIC, the clock clock_nanosleep sleeps on.
+class MonotonicClock final : public ntrfc::hal::Clock {
+ public:
+  std::uint64_t now_ns() const override {
+    timespec t{};
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(t.tv_nsec);
+  }
+};
+
+const MonotonicClock g_clock;
+std::int64_t now_ns() { return static_cast<std::int64_t>(g_clock.now_ns()); }
 
 timespec to_timespec(std::int64_t ns) {
   timespec t{};
