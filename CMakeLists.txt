@@ -1,15 +1,31 @@
 cmake_minimum_required(VERSION 3.25)
 project(ntrfc VERSION 0.1.0 LANGUAGES CXX)
 
-# The firmware core and the HAL build everywhere; the host-sim, tests and benchmarks only on
-# the desktop (cross builds for boards turn them off).
+# The firmware core and the HAL build everywhere; the host-sim and tests wherever there is an
+# operating system (the desktop, and the aarch64 Linux board under qemu-user); the tests that
+# need the build machine's own libraries and programs, the benchmarks and the cross builds only
+# on the desktop. Bare-metal builds (board/toolchains/cortex-m*.cmake) set NTRFC_BUILD_HOST=OFF
+# and build the firmware core, the tick and the Cortex-M images (board/cortex-m).
 option(NTRFC_BUILD_HOST "Build host-sim, tests and benchmarks" ON)
 option(NTRFC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+include(CMakeDependentOption)
+cmake_dependent_option(NTRFC_HOST_TOOLS
+  "Tests and benchmarks that need the build machine's libraries and programs (Orocos KDL, Google Benchmark, valgrind, tshark, the qemu VM kit) and the cross builds run under qemu"
+  ON "NTRFC_BUILD_HOST;NOT CMAKE_CROSSCOMPILING" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+set(NTRFC_BARE_METAL OFF)
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic")
+  set(NTRFC_BARE_METAL ON)
+  if(NTRFC_BUILD_HOST)
+    message(FATAL_ERROR "bare-metal build: configure with -DNTRFC_BUILD_HOST=OFF (the cortex-m* presets do)")
+  endif()
+endif()
 
 if(NTRFC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -18,18 +34,24 @@ if(NTRFC_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  include(NtrfcTomlplusplus)
+endif()
+
+# Every build has tests: the host's GoogleTest suites, a bare-metal build's images under qemu.
+enable_testing()
 
 add_subdirectory(firmware)
 add_subdirectory(hal)
 add_subdirectory(board)
 
 if(NTRFC_BUILD_HOST)
-  find_package(tomlplusplus REQUIRED)
   find_package(Threads REQUIRED)
   add_subdirectory(host-sim)
-  enable_testing()
-  find_package(GTest REQUIRED)
+  include(NtrfcGTest)
   add_subdirectory(tests)
-  find_package(benchmark REQUIRED)
-  add_subdirectory(tools/bench)
+  if(NTRFC_HOST_TOOLS)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(tools/bench)
+  endif()
 endif()

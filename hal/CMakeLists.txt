@@ -9,11 +9,14 @@ add_library(ntrfc_hal_check STATIC src/control_tick_check.cpp)
 target_link_libraries(ntrfc_hal_check PRIVATE ntrfc_hal)
 target_compile_options(ntrfc_hal_check PRIVATE ${NTRFC_FIRMWARE_FLAGS})
 
-# Bus logs (candump, pcap): host and Linux-board code, on the C library.
-add_library(ntrfc_can_log STATIC src/can_log.cpp)
-add_library(ntrfc::can_log ALIAS ntrfc_can_log)
-target_link_libraries(ntrfc_can_log PUBLIC ntrfc_hal)
-target_compile_options(ntrfc_can_log PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+# Bus logs (candump, pcap): host and Linux-board code, on the C++ library's files (not on
+# bare metal).
+if(NOT NTRFC_BARE_METAL)
+  add_library(ntrfc_can_log STATIC src/can_log.cpp)
+  add_library(ntrfc::can_log ALIAS ntrfc_can_log)
+  target_link_libraries(ntrfc_can_log PUBLIC ntrfc_hal)
+  target_compile_options(ntrfc_can_log PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+endif()
 
 # The Linux SocketCAN transport (Linux board and host).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")

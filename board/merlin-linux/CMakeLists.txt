@@ -1,7 +1,5 @@
 # The Linux controller board: config loader and 1P runtime (platform-independent, tested
 # in-process), and ntrfc-board (SocketCAN, SCHED_FIFO, mlockall, clock_nanosleep).
-find_package(tomlplusplus REQUIRED)
-
 add_library(ntrfc_board_linux STATIC src/board_config.cpp src/board_1p.cpp)
 add_library(ntrfc::board_linux ALIAS ntrfc_board_linux)
 target_include_directories(ntrfc_board_linux PUBLIC include)
