@@ -22,11 +22,14 @@ ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.c
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
 
-# The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware).
-find_package(orocos_kdl REQUIRED)
-ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp firmware/test_controller_6dof.cpp)
-target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+# The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware). Debian
+# ships KDL for the build machine only: not in cross builds.
+if(NTRFC_HOST_TOOLS)
+  find_package(orocos_kdl REQUIRED)
+  ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp firmware/test_controller_6dof.cpp)
+  target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+endif()
 
 ntrfc_test(test_host_sim
   host-sim/test_plant_1p.cpp
@@ -45,39 +48,50 @@ if(NOT NTRFC_SANITIZE)
   target_compile_options(test_no_alloc_6dof PRIVATE -UNDEBUG)
 endif()
 
-# The command line: bad input gets one line, exit status 2 and no output file.
-add_test(NAME cli_bad_input
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
-                 ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
-
-# A capture of a CANopen bring-up, decoded by tshark as CANopen.
-add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
-target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
-add_test(NAME tshark_decodes_bringup
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+# The Cortex-M self-test's 1P plant against host-sim's (the image runs it on the target).
+ntrfc_test(test_cortex_m_host cortex-m/test_plant_1p_lite.cpp)
+target_include_directories(test_cortex_m_host PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/include)
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
 ntrfc_test(test_board board/test_board_1p.cpp)
 
-# SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
-# (tools/vm, docs/vm-test.md), since the build machine's kernel may have no CAN support. Only in
-# the plain build: the sanitizer build need not boot a second VM.
-if(NOT NTRFC_SANITIZE)
-  add_executable(socketcan_vm_probe hal/socketcan_vm_probe.cpp)
-  target_link_libraries(socketcan_vm_probe PRIVATE ntrfc::socketcan Threads::Threads)
-  target_compile_options(socketcan_vm_probe PRIVATE -Wall -Wextra -Wshadow -Wconversion)
-  add_test(NAME socketcan_vm
-           COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
-                   -- socketcan_vm_probe vcan0 vcan1)
-  set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
-  # ntrfc-board against ntrfc-sim on vcan0 in the same VM kit: bring-up to shutdown, steady force.
-  add_test(NAME board_vm
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm.sh ${PROJECT_SOURCE_DIR}
-                   $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>)
-  set_tests_properties(board_vm PROPERTIES TIMEOUT 200)
-endif()
+# Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
+# the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest
+# suites above, run by ctest through CMAKE_CROSSCOMPILING_EMULATOR (qemu-user).
+if(NTRFC_HOST_TOOLS)
+  # The command line: bad input gets one line, exit status 2 and no output file.
+  add_test(NAME cli_bad_input
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
+                   ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
 
-# ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.
-add_test(NAME board_bad_input
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
-                 ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+  # A capture of a CANopen bring-up, decoded by tshark as CANopen.
+  add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
+  target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
+  add_test(NAME tshark_decodes_bringup
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+
+  # SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
+  # (tools/vm, docs/vm-test.md), since the build machine's kernel may have no CAN support. Only in
+  # the plain build: the sanitizer build need not boot a second VM.
+  if(NOT NTRFC_SANITIZE)
+    add_executable(socketcan_vm_probe hal/socketcan_vm_probe.cpp)
+    target_link_libraries(socketcan_vm_probe PRIVATE ntrfc::socketcan Threads::Threads)
+    target_compile_options(socketcan_vm_probe PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+    add_test(NAME socketcan_vm
+             COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
+                     -- socketcan_vm_probe vcan0 vcan1)
+    set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
+    # ntrfc-board against ntrfc-sim on vcan0 in the same VM kit: bring-up to shutdown, steady force.
+    add_test(NAME board_vm
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm.sh ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>)
+    set_tests_properties(board_vm PROPERTIES TIMEOUT 200)
+  endif()
+
+  # ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.
+  add_test(NAME board_bad_input
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
+                   ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+
+  add_subdirectory(cross)
+endif()

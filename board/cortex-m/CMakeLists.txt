@@ -1,0 +1,69 @@
+# Bare-metal Cortex-M images (configured only by board/toolchains/cortex-m*.cmake):
+#   ntrfc-cm-selftest   the 1P closed loop with its plant (SysTick is the control tick) and the
+#                       6-dof step on recorded inputs; also the fault and assert reports
+#   ntrfc-cm-bench      instructions per control tick, flash, RAM, peak stack
+#   ntrfc-cm-heap-probe calls malloc: the trap and the no-heap check must catch it
+# Each links the runtime (startup, semihosting console and exit code, fault handlers, heap
+# traps) and the linker script; ctest runs them under qemu-system-arm (qemu-run).
+set(NTRFC_CM_FLASH_KIB 64 CACHE STRING "FLASH budget of the firmware image (ntrfc-cm-bench), KiB")
+set(NTRFC_CM_RAM_KIB 16 CACHE STRING "RAM budget of an image including the stack, KiB")
+set(NTRFC_CM_MIN_STACK 4096 CACHE STRING "least stack an image must leave, bytes")
+# The self-test image carries test data (the 6-dof record, ~16 KB) and the 1P plant in double
+# precision besides the firmware: it gets more flash than the budget (every mps2 board has 4 MB).
+set(NTRFC_CM_SELFTEST_FLASH_KIB 128 CACHE STRING "FLASH of the self-test image, KiB")
+
+set(qemu_run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run)
+set(check_no_heap ${CMAKE_CURRENT_SOURCE_DIR}/check-no-heap)
+
+add_library(ntrfc_cm_runtime OBJECT src/startup.cpp src/runtime.cpp)
+target_include_directories(ntrfc_cm_runtime PUBLIC include)
+# Every translation unit of an image sees the Eigen assert override before Eigen.
+target_compile_options(ntrfc_cm_runtime PUBLIC
+  "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/include/ntrfc/cm/eigen_assert.hpp")
+target_compile_options(ntrfc_cm_runtime PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+
+function(ntrfc_cm_image name flash_kib)
+  set(NTRFC_CM_IMAGE_FLASH_KIB ${flash_kib})
+  configure_file(cortex_m.ld.in ${CMAKE_CURRENT_BINARY_DIR}/${name}.ld @ONLY)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX .elf)
+  target_link_libraries(${name} PRIVATE ntrfc_cm_runtime ntrfc::hal)
+  target_compile_options(${name} PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+  target_link_options(${name} PRIVATE -T${CMAKE_CURRENT_BINARY_DIR}/${name}.ld
+                      -Wl,-Map=$<TARGET_FILE:${name}>.map -Wl,--print-memory-usage)
+  set_property(TARGET ${name} APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/${name}.ld)
+  add_custom_command(TARGET ${name} POST_BUILD COMMAND ${CMAKE_SIZE} $<TARGET_FILE:${name}> VERBATIM)
+endfunction()
+
+ntrfc_cm_image(ntrfc-cm-selftest ${NTRFC_CM_SELFTEST_FLASH_KIB} src/selftest.cpp)
+target_include_directories(ntrfc-cm-selftest PRIVATE vectors ${PROJECT_SOURCE_DIR}/tools/bench)
+ntrfc_cm_image(ntrfc-cm-bench ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
+target_include_directories(ntrfc-cm-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_compile_definitions(ntrfc-cm-bench PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}")
+ntrfc_cm_image(ntrfc-cm-heap-probe ${NTRFC_CM_FLASH_KIB} src/heap_probe.cpp)
+
+set(m ${NTRFC_CM_QEMU_MACHINE})
+set(selftest $<TARGET_FILE:ntrfc-cm-selftest>)
+add_test(NAME cm_selftest_1p COMMAND ${qemu_run} --icount 0 ${m} ${selftest} 1p)
+add_test(NAME cm_selftest_6dof COMMAND ${qemu_run} ${m} ${selftest} 6dof)
+# The fault handler reports the frame of an undefined instruction (UsageFault escalated).
+add_test(NAME cm_hardfault_reports COMMAND ${qemu_run} --expect-exit 3 ${m} ${selftest} fault)
+set_tests_properties(cm_hardfault_reports PROPERTIES
+  PASS_REGULAR_EXPRESSION "HardFault.*pc=0x[0-9a-f]+.*CFSR=0x00010000 HFSR=0x40000000.*as expected")
+# An out-of-range Eigen index reaches the firmware's failure handler.
+add_test(NAME cm_eigen_assert_routed COMMAND ${qemu_run} --expect-exit 2 ${m} ${selftest} assert)
+set_tests_properties(cm_eigen_assert_routed PROPERTIES
+  PASS_REGULAR_EXPRESSION "FAIL: eigen_assert\\(.*at .*Eigen.*as expected")
+add_test(NAME cm_bench COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench>)
+# No heap: neither image links malloc, free, sbrk or operator new ...
+foreach(img ntrfc-cm-selftest ntrfc-cm-bench)
+  add_test(NAME cm_no_heap_${img} COMMAND ${check_no_heap} ${CMAKE_NM} $<TARGET_FILE:${img}>)
+endforeach()
+# ... and the check and the trap catch an image that does.
+add_test(NAME cm_no_heap_check_catches_malloc
+         COMMAND ${check_no_heap} ${CMAKE_NM} $<TARGET_FILE:ntrfc-cm-heap-probe>)
+set_tests_properties(cm_no_heap_check_catches_malloc PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cm_heap_trap COMMAND ${qemu_run} --expect-exit 4 ${m} $<TARGET_FILE:ntrfc-cm-heap-probe>)
+set_tests_properties(cm_heap_trap PROPERTIES PASS_REGULAR_EXPRESSION "FAIL: heap: malloc called.*as expected")
+set_tests_properties(cm_selftest_1p cm_selftest_6dof cm_hardfault_reports cm_eigen_assert_routed cm_bench
+                     cm_heap_trap PROPERTIES TIMEOUT 120)

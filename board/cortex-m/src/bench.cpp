@@ -1,0 +1,232 @@
+// ntrfc-cm-bench: instructions per control tick on the target, flash, RAM and peak stack.
+// Run under qemu with -icount (qemu-run --icount 7): every instruction advances virtual time by
+// 2^7 ns and SysTick, clocked from it, counts instructions. DWT CYCCNT is not emulated.
+//
+//   calibration  SysTick counts per instruction from a two-instruction loop run 500 and 1,500
+//                times (2,000 instructions apart); a block of 256 NOPs must then measure 256 +- 1
+//                instructions, else exit 1
+//   a path       counts across one call, minus those of an empty call, / counts per instruction:
+//                the instructions of the call's body (its call and return excluded); the mean of
+//                kCalls warm calls (after kWarmup: the first call after reset iterates longer)
+//   stack        the stack is painted before each path and the deepest change read after: the
+//                whole stack in use then (main's and the meter's frames included)
+//
+// Paths (each a template on the scalar: a new scalar is one more entry in main):
+//   1p-step      NtrfcController<Scalar, IdentityKinematics<1>>::step (the paper's 1P gains)
+//   1p-tick      hal::ControlTick::tick for the 1P: device reads, the step, the command write
+//   6dof-nominal the benchmark arm (tools/bench/bench_6dof_setting.hpp) at its nominal pose
+//   6dof-singular the same at q5 = 0.005 rad (damped least squares engaged)
+// Output: a line "RESULT <cpu> <key> <value>" per figure (tools/bench/cortex-m reads them).
+#include <cstdint>
+
+#include "bench_6dof_setting.hpp"
+#include "ntrfc/cm/runtime.hpp"
+#include "ntrfc/controller.hpp"
+#include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/identity_kinematics.hpp"
+
+#ifndef NTRFC_CM_CPU_NAME
+#define NTRFC_CM_CPU_NAME "cortex-m"
+#endif
+
+namespace {
+
+using namespace ntrfc;
+using cm::Line;
+
+constexpr int kWarmup = 3;
+constexpr int kCalls = 20;
+const char* const kCpu = NTRFC_CM_CPU_NAME;
+
+__attribute__((noinline)) void empty_call() { __asm volatile("" ::: "memory"); }
+// 2n instructions of loop (subs, bne) plus the same entry and exit for every n.
+__attribute__((noinline)) void spin(std::uint32_t n) {
+  __asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(n) : : "cc", "memory");
+}
+void spin_500() { spin(500); }
+void spin_1500() { spin(1500); }
+__attribute__((noinline)) void nops_256() { __asm volatile(".rept 256\n nop\n .endr" ::: "memory"); }
+
+std::uint32_t counts(void (*f)()) {
+  const std::uint32_t a = cm::systick_value();
+  f();
+  const std::uint32_t b = cm::systick_value();
+  return (a - b) & 0xFFFFFFu;  // a down-counter; the reload (2^24 - 1) is far above one call
+}
+
+// Integer arithmetic only, so the meter adds no soft-float double code to the image.
+struct Meter {
+  long long per_1000 = 0;  // SysTick counts per 1,000 instructions
+  long long empty = 0;     // counts of an empty call
+  /// Instructions of f's body, x100.
+  long long centi_instructions(void (*f)()) const {
+    return (static_cast<long long>(counts(f)) - empty) * 100000 / per_1000;
+  }
+};
+
+void result(const char* key, long long value) { Line().s("RESULT ").s(kCpu).s(" ").s(key).s(" ").i(value).end(); }
+
+struct PathResult {
+  long long mean = 0, max = 0;  // instructions x100
+  std::uint32_t stack = 0;
+};
+
+PathResult measure(const Meter& m, void (*f)()) {
+  for (int i = 0; i < kWarmup; ++i) f();
+  cm::stack_repaint();
+  PathResult r;
+  long long sum = 0;
+  for (int i = 0; i < kCalls; ++i) {
+    const long long n = m.centi_instructions(f);
+    sum += n;
+    r.max = n > r.max ? n : r.max;
+  }
+  r.mean = sum / kCalls;
+  r.stack = cm::stack_peak_bytes();  // the whole stack in use: main's and the meter's frames too
+  return r;
+}
+
+std::uint32_t g_stack_peak = 0;
+
+void report(const char* key, const char* what, const PathResult& r) {
+  Line().s("  ").s(what).pad(44).fixed(r.mean, 2).s(" instructions (max ").fixed(r.max, 2).s("), stack peak ")
+      .u(r.stack).s(" B").end();
+  result(key, (r.mean + 50) / 100);
+  g_stack_peak = r.stack > g_stack_peak ? r.stack : g_stack_peak;
+}
+
+// --- the paths -----------------------------------------------------------------------------
+
+template <class Scalar>
+struct OneP {
+  using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
+  Controller ctl;
+  typename Controller::Inputs in;
+  typename Controller::Outputs out;
+  bool setup() {
+    typename Controller::Params p;
+    p.law.K_F(0) = Scalar(-0.0225f);
+    p.servo.kP(0) = Scalar(500);
+    p.servo.kD(0) = Scalar(75);
+    in.master_ok = in.ft_ok = in.joints_ok = true;
+    in.xdot_C(0) = Scalar(0.1f);
+    in.F_S(0) = Scalar(-4.4f);
+    in.theta_A(0) = Scalar(0.104f);
+    return ctl.configure(p) == ConfigStatus::kOk && ctl.reset(in.theta_A);
+  }
+};
+
+// Devices that return fixed readings: the tick's own cost (virtual calls, copies) on top of the step.
+template <class Scalar>
+struct FixedMaster final : hal::MasterDevice<Scalar, 1> {
+  hal::DeviceStatus read_rate(Cartesian<Scalar, 1>& x) override {
+    x(0) = Scalar(0.1f);
+    return hal::DeviceStatus::kOk;
+  }
+};
+template <class Scalar>
+struct FixedSensor final : hal::ForceTorqueSensor<Scalar, 1> {
+  hal::DeviceStatus read_wrench(Cartesian<Scalar, 1>& F) override {
+    F(0) = Scalar(-4.4f);
+    return hal::DeviceStatus::kOk;
+  }
+};
+template <class Scalar>
+struct FixedJoint final : hal::JointActuators<Scalar, 1> {
+  Scalar effort = Scalar(0);
+  hal::DeviceStatus read_state(hal::JointState<Scalar, 1>& s) override {
+    s.theta_A(0) = Scalar(0.104f);
+    s.thetadot_A(0) = Scalar(0);
+    return hal::DeviceStatus::kOk;
+  }
+  hal::DeviceStatus write_command(const hal::JointCommand<Scalar, 1>& c) override {
+    effort = c.effort(0);
+    return hal::DeviceStatus::kOk;
+  }
+};
+
+template <class Scalar>
+struct OnePTick {
+  OneP<Scalar> p;
+  FixedMaster<Scalar> master;
+  FixedSensor<Scalar> sensor;
+  FixedJoint<Scalar> joint;
+  hal::ControlTick<typename OneP<Scalar>::Controller, Scalar> tick{p.ctl, master, sensor, joint};
+  bool setup() { return p.setup() && tick.start(); }
+};
+
+template <class Scalar>
+struct SixDof {
+  using Kin = SerialChainKinematics<Scalar, 6>;
+  using Controller = NtrfcController<Scalar, Kin>;
+  Controller ctl{Kin(bench::merlin_config<Scalar>())};
+  typename Controller::Inputs in;
+  typename Controller::Outputs out;
+  bool setup(bool singular) {
+    const Joints<Scalar, 6> q = bench::pose<Scalar>(singular);
+    in = bench::inputs<Scalar>(q);
+    return ctl.configure(bench::params<Scalar>(ctl.kinematics())) == ConfigStatus::kOk && ctl.reset(q);
+  }
+};
+
+template <class Scalar>
+OneP<Scalar> g_1p;
+template <class Scalar>
+OnePTick<Scalar> g_1p_tick;
+template <class Scalar>
+SixDof<Scalar> g_6dof;
+
+template <class Scalar>
+__attribute__((noinline)) void step_1p() {
+  g_1p<Scalar>.ctl.step(g_1p<Scalar>.in, g_1p<Scalar>.out);
+}
+template <class Scalar>
+__attribute__((noinline)) void tick_1p() {
+  g_1p_tick<Scalar>.tick.tick();
+}
+template <class Scalar>
+__attribute__((noinline)) void step_6dof() {
+  g_6dof<Scalar>.ctl.step(g_6dof<Scalar>.in, g_6dof<Scalar>.out);
+}
+
+template <class Scalar>
+bool bench_scalar(const Meter& m, const char* scalar) {
+  Line().s(kCpu).s(", ").s(scalar).s(" core: instructions per call (mean of ").i(kCalls).s(" warm calls)").end();
+  if (!g_1p<Scalar>.setup() || !g_1p_tick<Scalar>.setup()) return false;
+  report("1p-step", "1P step", measure(m, step_1p<Scalar>));
+  report("1p-tick", "1P control tick (HAL read, step, write)", measure(m, tick_1p<Scalar>));
+  if (!g_6dof<Scalar>.setup(false)) return false;
+  const PathResult nominal = measure(m, step_6dof<Scalar>);
+  report("6dof-nominal", "6-dof step, nominal", nominal);
+  const bool nominal_ok = g_6dof<Scalar>.out.status == StepStatus::kRunning;
+  if (!g_6dof<Scalar>.setup(true)) return false;
+  const PathResult singular = measure(m, step_6dof<Scalar>);
+  report("6dof-singular", "6-dof step, singular neighbourhood", singular);
+  const bool damped = g_6dof<Scalar>.ctl.kinematics().rate_telemetry().lambda > Scalar(0);
+  Line().s("  singular / nominal ").fixed(singular.mean * 100 / nominal.mean, 2).s("x; damping engaged in the singular path: ")
+      .s(damped ? "yes" : "NO").end();
+  return nominal_ok && damped && g_6dof<Scalar>.out.status == StepStatus::kRunning;
+}
+
+}  // namespace
+
+int main() {
+  cm::systick_start(0xFFFFFFu, false);
+  Meter m;
+  m.per_1000 = (static_cast<long long>(counts(spin_1500)) - counts(spin_500)) / 2;
+  m.empty = counts(empty_call);
+  const long long check = m.per_1000 > 0 ? m.centi_instructions(nops_256) : 0;
+  const bool calibrated = check >= 25500 && check <= 25700;
+  Line().s(kCpu).s(": SysTick counts per 1,000 instructions ").i(m.per_1000).s("; a 256-NOP block measures ")
+      .fixed(check, 2).s(" instructions").s(calibrated ? "" : "  CALIBRATION FAILED").end();
+  if (!calibrated) return cm::kCheckFailed;
+  const bool ok = bench_scalar<float>(m, "float");
+
+  Line().s("  flash ").u(cm::flash_bytes()).s(" B; RAM ").u(cm::ram_static_bytes()).s(" B static + ").u(g_stack_peak)
+      .s(" B peak stack = ").u(cm::ram_static_bytes() + g_stack_peak).s(" B (stack room ").u(cm::stack_size_bytes())
+      .s(" B)").end();
+  result("flash", cm::flash_bytes());
+  result("ram-static", cm::ram_static_bytes());
+  result("stack-peak", g_stack_peak);
+  return ok ? cm::kPass : cm::kCheckFailed;
+}

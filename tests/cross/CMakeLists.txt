@@ -1,0 +1,31 @@
+# The cross builds, tested from the host's own test run. Each cross preset (CMakePresets.json:
+# cortex-m4f, cortex-m7, cortex-m3, aarch64) is configured once and built by a target of the host
+# build, in its preset's directory (build/<preset>), and one host test runs that build's ctest:
+# the Cortex-M images under qemu-system-arm, the aarch64 GoogleTest suites under qemu-user.
+# Not in the sanitizer build (one run of them is enough).
+option(NTRFC_CROSS "Build the cross presets with the host build and run their tests under qemu" ON)
+
+# The recorded 6-dof self-test of the Cortex-M images: its generator, and a test that the
+# committed header is what the generator writes today.
+add_executable(gen_step6_vectors ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors/gen_step6_vectors.cpp)
+target_include_directories(gen_step6_vectors PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors
+                           ${PROJECT_SOURCE_DIR}/tools/bench)
+target_link_libraries(gen_step6_vectors PRIVATE ntrfc::firmware)
+add_test(NAME cm_step6_vectors_current
+         COMMAND sh -c "\"$0\" \"$1\" && cmp \"$1\" \"$2\" && echo 'step6_vectors.hpp is current'"
+                 $<TARGET_FILE:gen_step6_vectors> ${CMAKE_CURRENT_BINARY_DIR}/step6_vectors.hpp
+                 ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors/step6_vectors.hpp)
+
+if(NOT NTRFC_CROSS OR NTRFC_SANITIZE)
+  return()
+endif()
+foreach(preset cortex-m4f cortex-m7 cortex-m3 aarch64)
+  add_custom_target(cross-${preset} ALL
+    COMMAND ${CMAKE_COMMAND} -DPRESET=${preset} -DSOURCE=${PROJECT_SOURCE_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/build_preset.cmake
+    COMMENT "Building the ${preset} preset (build/${preset})"
+    USES_TERMINAL VERBATIM)
+  add_test(NAME cross_${preset} COMMAND ${CMAKE_CTEST_COMMAND} --preset ${preset}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cross_${preset} PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,51 @@
+// The 6-dof benchmark setting, shared by the Google Benchmark cases, the instruction counter and
+// the Cortex-M images (board/cortex-m: the bench and the recorded 6-dof self-test): the Merlin
+// MR6500 with an L-shaped tool offset and a payload, at a nominal pose or in the wrist singular
+// neighbourhood (q5 = 0.005 rad: sigma_min below the damping threshold). No KDL here: the
+// firmware images include it (bench_6dof_setup.hpp adds the KDL chain).
+#pragma once
+
+#include "ntrfc/controller.hpp"
+#include "ntrfc/robots.hpp"
+#include "ntrfc/serial_chain_kinematics.hpp"
+
+namespace bench {
+
+template <class S>
+typename ntrfc::SerialChainKinematics<S, 6>::Config merlin_config() {
+  using namespace ntrfc;
+  typename SerialChainKinematics<S, 6>::Config c;
+  c.chain = merlin_mr6500<S>();
+  c.T_F_T = from_xyz_rpy<S>(Vec3<S>(S(-0.2), S(0.08), S(0.02)), Vec3<S>(S(0.2), S(-0.1), S(0.4)));
+  c.payload_mass_kg = S(1.2);
+  c.payload_com_S = Vec3<S>(S(0), S(0), S(0.08));
+  return c;
+}
+
+template <class S>
+ntrfc::Joints<S, 6> pose(bool singular) {
+  ntrfc::Joints<S, 6> q;
+  q << S(-1.0), S(0.4), S(-0.6), S(0.3), singular ? S(0.005) : S(0.6), S(0.2);
+  return q;
+}
+
+template <class S>
+typename ntrfc::NtrfcController<S, ntrfc::SerialChainKinematics<S, 6>>::Params params(
+    const ntrfc::SerialChainKinematics<S, 6>& kin) {
+  typename ntrfc::NtrfcController<S, ntrfc::SerialChainKinematics<S, 6>>::Params p;
+  p.law.K_F.setConstant(S(-0.01));
+  kin.limits(p.theta_min, p.theta_max, p.thetadot_max);
+  return p;
+}
+
+template <class S>
+typename ntrfc::NtrfcController<S, ntrfc::SerialChainKinematics<S, 6>>::Inputs inputs(const ntrfc::Joints<S, 6>& q) {
+  typename ntrfc::NtrfcController<S, ntrfc::SerialChainKinematics<S, 6>>::Inputs in;
+  in.master_ok = in.ft_ok = in.joints_ok = true;
+  in.theta_A = q;
+  in.xdot_C << S(0.01), S(-0.02), S(0.01), S(0), S(0), S(0);
+  in.F_S << S(1), S(-2), S(3), S(0.1), S(0.2), S(-0.1);
+  return in;
+}
+
+}  // namespace bench
