@@ -16,7 +16,8 @@
 //   1p-tick      hal::ControlTick::tick for the 1P: device reads, the step, the command write
 //   6dof-nominal the benchmark arm (tools/bench/bench_6dof_setting.hpp) at its nominal pose
 //   6dof-singular the same at q5 = 0.005 rad (damped least squares engaged)
-// Output: a line "RESULT <cpu> <key> <value>" per figure (tools/bench/cortex-m reads them).
+// Output: a line "RESULT <cpu> <scalar> <key> <value>" per figure ("-" for the image's own
+// figures); tools/bench/cortex-m reads them.
 #include <cstdint>
 
 #include "bench_6dof_setting.hpp"
@@ -64,7 +65,11 @@ struct Meter {
   }
 };
 
-void result(const char* key, long long value) { Line().s("RESULT ").s(kCpu).s(" ").s(key).s(" ").i(value).end(); }
+const char* g_scalar = "-";  // the scalar being measured, in the RESULT lines
+
+void result(const char* key, long long value) {
+  Line().s("RESULT ").s(kCpu).s(" ").s(g_scalar).s(" ").s(key).s(" ").i(value).end();
+}
 
 struct PathResult {
   long long mean = 0, max = 0;  // instructions x100
@@ -191,6 +196,7 @@ __attribute__((noinline)) void step_6dof() {
 
 template <class Scalar>
 bool bench_scalar(const Meter& m, const char* scalar) {
+  g_scalar = scalar;
   Line().s(kCpu).s(", ").s(scalar).s(" core: instructions per call (mean of ").i(kCalls).s(" warm calls)").end();
   if (!g_1p<Scalar>.setup() || !g_1p_tick<Scalar>.setup()) return false;
   report("1p-step", "1P step", measure(m, step_1p<Scalar>));
@@ -225,6 +231,7 @@ int main() {
   Line().s("  flash ").u(cm::flash_bytes()).s(" B; RAM ").u(cm::ram_static_bytes()).s(" B static + ").u(g_stack_peak)
       .s(" B peak stack = ").u(cm::ram_static_bytes() + g_stack_peak).s(" B (stack room ").u(cm::stack_size_bytes())
       .s(" B)").end();
+  g_scalar = "-";
   result("flash", cm::flash_bytes());
   result("ram-static", cm::ram_static_bytes());
   result("stack-peak", g_stack_peak);
