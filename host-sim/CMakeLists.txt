@@ -13,11 +13,14 @@ target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::board_l
                       PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
 
-add_executable(ntrfc-1p src/main_1p.cpp)
-target_link_libraries(ntrfc-1p PRIVATE ntrfc_sim)
-target_compile_options(ntrfc-1p PRIVATE -Wall -Wextra -Wshadow)
+# The desktop's programs; a cross build (the aarch64 board) needs only the library, for its tests.
+if(NOT CMAKE_CROSSCOMPILING)
+  add_executable(ntrfc-1p src/main_1p.cpp)
+  target_link_libraries(ntrfc-1p PRIVATE ntrfc_sim)
+  target_compile_options(ntrfc-1p PRIVATE -Wall -Wextra -Wshadow)
 
-# The 1P laboratory on a CAN interface, for ntrfc-board (Linux: SocketCAN).
-add_executable(ntrfc-sim src/main_sim.cpp)
-target_link_libraries(ntrfc-sim PRIVATE ntrfc_sim ntrfc::socketcan)
-target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
+  # The 1P laboratory on a CAN interface, for ntrfc-board (Linux: SocketCAN).
+  add_executable(ntrfc-sim src/main_sim.cpp)
+  target_link_libraries(ntrfc-sim PRIVATE ntrfc_sim ntrfc::socketcan)
+  target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
+endif()

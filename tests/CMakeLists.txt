@@ -31,26 +31,30 @@ if(NTRFC_HOST_TOOLS)
   target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
 
-ntrfc_test(test_host_sim
-  host-sim/test_plant_1p.cpp
-  host-sim/test_metrics.cpp
-  host-sim/test_stability_1p.cpp
-  host-sim/test_scenario_1p.cpp
-  host-sim/test_closed_loop_1p.cpp)
+# The simulation's own suites: on the desktop. A cross build (the aarch64 Linux board) runs the
+# suites of the code that ships on it: firmware, HAL and board (and keeps its build short).
+if(NOT CMAKE_CROSSCOMPILING)
+  ntrfc_test(test_host_sim
+    host-sim/test_plant_1p.cpp
+    host-sim/test_metrics.cpp
+    host-sim/test_stability_1p.cpp
+    host-sim/test_scenario_1p.cpp
+    host-sim/test_closed_loop_1p.cpp)
 
-# The control step allocates nothing after initialisation: counted through malloc hooks, which
-# the sanitizers' own allocators would hide, so only in the plain build.
-if(NOT NTRFC_SANITIZE)
-  ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp support/alloc_counter.cpp)
-  # The 6-dof step, also under Eigen's runtime guard (its asserts need NDEBUG off).
-  ntrfc_test(test_no_alloc_6dof firmware/test_no_alloc_6dof.cpp support/alloc_counter.cpp)
-  target_compile_definitions(test_no_alloc_6dof PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  target_compile_options(test_no_alloc_6dof PRIVATE -UNDEBUG)
+  # The control step allocates nothing after initialisation: counted through malloc hooks, which
+  # the sanitizers' own allocators would hide, so only in the plain build.
+  if(NOT NTRFC_SANITIZE)
+    ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp support/alloc_counter.cpp)
+    # The 6-dof step, also under Eigen's runtime guard (its asserts need NDEBUG off).
+    ntrfc_test(test_no_alloc_6dof firmware/test_no_alloc_6dof.cpp support/alloc_counter.cpp)
+    target_compile_definitions(test_no_alloc_6dof PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+    target_compile_options(test_no_alloc_6dof PRIVATE -UNDEBUG)
+  endif()
+
+  # The Cortex-M self-test's 1P plant against host-sim's (the image runs it on the target).
+  ntrfc_test(test_cortex_m_host cortex-m/test_plant_1p_lite.cpp)
+  target_include_directories(test_cortex_m_host PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/include)
 endif()
-
-# The Cortex-M self-test's 1P plant against host-sim's (the image runs it on the target).
-ntrfc_test(test_cortex_m_host cortex-m/test_plant_1p_lite.cpp)
-target_include_directories(test_cortex_m_host PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/include)
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
 ntrfc_test(test_board board/test_board_1p.cpp)
