@@ -116,7 +116,10 @@ TEST(ServoAmps, TargetsAreTakenAtThisTicksSyncAndVelocityIsEstimated) {
   JointCommand<double, kN> cmd;
   r.enabled_and_holding(st, cmd);
   const auto start = st.theta_A;
-  const double rate = 0.05;  // rad/s on every joint
+  // rad/s on every joint: (i + 1) / 3 counts a tick, so no target lies on a half count, where
+  // the rounding would depend on whether the compiler fuses theta * cpr + zero into one
+  // multiply-add (aarch64 does by default, x86-64 without FMA cannot).
+  const double rate = 1.0 / 30.0;
   for (int k = 1; k <= 200; ++k) {
     cmd.theta_C = start.array() + rate * 1e-3 * k;
     ASSERT_EQ(r.loop(cmd, st), DeviceStatus::kOk) << k;
