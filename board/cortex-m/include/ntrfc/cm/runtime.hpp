@@ -49,7 +49,9 @@ class Line {
 [[noreturn]] void fail(const char* what, const char* file, int line);
 
 // --- SysTick ------------------------------------------------------------------------------
-/// The SysTick reload for `hz` interrupts a second of the processor clock `core_hz`.
+/// Starts SysTick on the core clock, counting down from `reload` (24 bits; a period of
+/// reload + 1 counts), with or without its interrupt (the control tick: SysTick_Handler calls
+/// ntrfc_cm_systick_hook).
 void systick_start(std::uint32_t reload, bool interrupt);
 void systick_stop();
 std::uint32_t systick_value();          ///< the down-counter (24 bits)
