@@ -40,11 +40,16 @@ target_include_directories(ntrfc-cm-selftest PRIVATE vectors ${PROJECT_SOURCE_DI
 ntrfc_cm_image(ntrfc-cm-bench ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
 target_compile_definitions(ntrfc-cm-bench PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}")
+# The fixed-point core's image: the shipped Q11.20 design on its own, as a board would flash it.
+ntrfc_cm_image(ntrfc-cm-bench-q20 ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
+target_include_directories(ntrfc-cm-bench-q20 PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_compile_definitions(ntrfc-cm-bench-q20 PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=1)
 ntrfc_cm_image(ntrfc-cm-heap-probe ${NTRFC_CM_FLASH_KIB} src/heap_probe.cpp)
 
 set(m ${NTRFC_CM_QEMU_MACHINE})
 set(selftest $<TARGET_FILE:ntrfc-cm-selftest>)
 add_test(NAME cm_selftest_1p COMMAND ${qemu_run} --icount 0 ${m} ${selftest} 1p)
+add_test(NAME cm_selftest_1p_q20 COMMAND ${qemu_run} --icount 0 ${m} ${selftest} 1p-q20)
 add_test(NAME cm_selftest_6dof COMMAND ${qemu_run} ${m} ${selftest} 6dof)
 # The fault handler reports the frame of an undefined instruction (UsageFault escalated).
 add_test(NAME cm_hardfault_reports COMMAND ${qemu_run} --expect-exit 3 ${m} ${selftest} fault)
@@ -55,8 +60,9 @@ add_test(NAME cm_eigen_assert_routed COMMAND ${qemu_run} --expect-exit 2 ${m} ${
 set_tests_properties(cm_eigen_assert_routed PROPERTIES
   PASS_REGULAR_EXPRESSION "FAIL: eigen_assert\\(.*at .*Eigen.*as expected")
 add_test(NAME cm_bench COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench>)
-# No heap: neither image links malloc, free, sbrk or operator new ...
-foreach(img ntrfc-cm-selftest ntrfc-cm-bench)
+add_test(NAME cm_bench_q20 COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-q20>)
+# No heap: no image links malloc, free, sbrk or operator new ...
+foreach(img ntrfc-cm-selftest ntrfc-cm-bench ntrfc-cm-bench-q20)
   add_test(NAME cm_no_heap_${img} COMMAND ${check_no_heap} ${CMAKE_NM} $<TARGET_FILE:${img}>)
 endforeach()
 # ... and the check and the trap catch an image that does.
@@ -65,5 +71,5 @@ add_test(NAME cm_no_heap_check_catches_malloc
 set_tests_properties(cm_no_heap_check_catches_malloc PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cm_heap_trap COMMAND ${qemu_run} --expect-exit 4 ${m} $<TARGET_FILE:ntrfc-cm-heap-probe>)
 set_tests_properties(cm_heap_trap PROPERTIES PASS_REGULAR_EXPRESSION "FAIL: heap: malloc called.*as expected")
-set_tests_properties(cm_selftest_1p cm_selftest_6dof cm_hardfault_reports cm_eigen_assert_routed cm_bench
-                     cm_heap_trap PROPERTIES TIMEOUT 120)
+set_tests_properties(cm_selftest_1p cm_selftest_1p_q20 cm_selftest_6dof cm_hardfault_reports cm_eigen_assert_routed cm_bench
+                     cm_bench_q20 cm_heap_trap PROPERTIES TIMEOUT 120)

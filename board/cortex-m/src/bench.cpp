@@ -16,6 +16,8 @@
 //   1p-tick      hal::ControlTick::tick for the 1P: device reads, the step, the command write
 //   6dof-nominal the benchmark arm (tools/bench/bench_6dof_setting.hpp) at its nominal pose
 //   6dof-singular the same at q5 = 0.005 rad (damped least squares engaged)
+// Built twice: ntrfc-cm-bench runs the float core, ntrfc-cm-bench-q20 (NTRFC_CM_BENCH_FIXED) the
+// shipped fixed-point design (Q11.20; the arm's geometry and solve in float), each image on its own.
 // Output: a line "RESULT <cpu> <scalar> <key> <value>" per figure ("-" for the image's own
 // figures); tools/bench/cortex-m reads them.
 #include <cstdint>
@@ -23,6 +25,8 @@
 #include "bench_6dof_setting.hpp"
 #include "ntrfc/cm/runtime.hpp"
 #include "ntrfc/controller.hpp"
+#include "ntrfc/fixed.hpp"
+#include "ntrfc/mixed_kinematics.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 
@@ -214,6 +218,59 @@ bool bench_scalar(const Meter& m, const char* scalar) {
   return nominal_ok && damped && g_6dof<Scalar>.out.status == StepStatus::kRunning;
 }
 
+#ifdef NTRFC_CM_BENCH_FIXED
+// The shipped fixed-point design (docs/fixed-point.md): the 1P in Q11.20 throughout; the arm's
+// controller in Q11.20 with the geometry and the solve in float (MixedPrecisionKinematics).
+struct SixDofMixed {
+  using Inner = SerialChainKinematics<float, 6>;
+  using Kin = MixedPrecisionKinematics<Q20, float, Inner>;
+  using Controller = NtrfcController<Q20, Kin>;
+  Controller ctl{Kin(Inner(bench::merlin_config<float>()))};
+  Controller::Inputs in;
+  Controller::Outputs out;
+  bool setup(bool singular) {
+    const Joints<float, 6> qf = bench::pose<float>(singular);
+    const auto inf = bench::inputs<float>(qf);
+    Joints<Q20, 6> q;
+    for (int i = 0; i < 6; ++i) {
+      q(i) = Q20(qf(i));
+      in.theta_A(i) = q(i);
+      in.xdot_C(i) = Q20(inf.xdot_C(i));
+      in.F_S(i) = Q20(inf.F_S(i));
+    }
+    in.master_ok = in.ft_ok = in.joints_ok = true;
+    Controller::Params p;
+    p.law.K_F.setConstant(Q20(-0.01f));
+    Joints<float, 6> lo, hi, rate;
+    ctl.kinematics().inner().limits(lo, hi, rate);
+    for (int i = 0; i < 6; ++i) {
+      p.theta_min(i) = Q20(lo(i));
+      p.theta_max(i) = Q20(hi(i));
+      p.thetadot_max(i) = Q20(rate(i) < 2000.0f ? rate(i) : 2000.0f);
+    }
+    return ctl.configure(p) == ConfigStatus::kOk && ctl.reset(q);
+  }
+};
+SixDofMixed g_6dof_mixed;
+__attribute__((noinline)) void step_6dof_mixed() { g_6dof_mixed.ctl.step(g_6dof_mixed.in, g_6dof_mixed.out); }
+
+bool bench_fixed(const Meter& m) {
+  g_scalar = "q20";
+  Line().s(kCpu).s(", Q11.20 fixed-point core (6-dof: float geometry and solve): instructions per call").end();
+  if (!g_1p<Q20>.setup() || !g_1p_tick<Q20>.setup()) return false;
+  report("1p-step", "1P step", measure(m, step_1p<Q20>));
+  report("1p-tick", "1P control tick (HAL read, step, write)", measure(m, tick_1p<Q20>));
+  if (!g_6dof_mixed.setup(false)) return false;
+  const PathResult nominal = measure(m, step_6dof_mixed);
+  report("6dof-nominal", "6-dof step, nominal", nominal);
+  const bool nominal_ok = g_6dof_mixed.out.status == StepStatus::kRunning;
+  if (!g_6dof_mixed.setup(true)) return false;
+  const PathResult singular = measure(m, step_6dof_mixed);
+  report("6dof-singular", "6-dof step, singular neighbourhood", singular);
+  return nominal_ok && g_6dof_mixed.out.status == StepStatus::kRunning && fixed_overflows() == 0;
+}
+#endif
+
 }  // namespace
 
 int main() {
@@ -226,7 +283,11 @@ int main() {
   Line().s(kCpu).s(": SysTick counts per 1,000 instructions ").i(m.per_1000).s("; a 256-NOP block measures ")
       .fixed(check, 2).s(" instructions").s(calibrated ? "" : "  CALIBRATION FAILED").end();
   if (!calibrated) return cm::kCheckFailed;
+#ifdef NTRFC_CM_BENCH_FIXED
+  const bool ok = bench_fixed(m);
+#else
   const bool ok = bench_scalar<float>(m, "float");
+#endif
 
   Line().s("  flash ").u(cm::flash_bytes()).s(" B; RAM ").u(cm::ram_static_bytes()).s(" B static + ").u(g_stack_peak)
       .s(" B peak stack = ").u(cm::ram_static_bytes() + g_stack_peak).s(" B (stack room ").u(cm::stack_size_bytes())

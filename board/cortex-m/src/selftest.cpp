@@ -13,6 +13,7 @@
 #include "ntrfc/cm/plant_1p_lite.hpp"
 #include "ntrfc/cm/runtime.hpp"
 #include "ntrfc/controller.hpp"
+#include "ntrfc/fixed.hpp"
 #include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "step6_setting.hpp"
@@ -251,6 +252,7 @@ struct Mode {
 };
 const Mode kModes[] = {
     {"1p", [] { return selftest_1p<float>("float"); }},
+    {"1p-q20", [] { return selftest_1p<Q20>("Q11.20 fixed-point"); }},
     {"6dof", [] { return selftest_6dof<float>("float", 1e-3); }},
     {"fault", provoke_fault},
     {"assert", provoke_assert},

@@ -118,6 +118,14 @@ class NtrfcController {
     }
     if (!fma_.configure(p.fma, p.dt_s)) return ConfigStatus::kBadFma;
     params_ = p;
+    // Limits left at their defaults cost nothing per step.
+    const Scalar big = std::numeric_limits<Scalar>::max();
+    limit_speed_ = limit_change_ = limit_accel_ = false;
+    for (int i = 0; i < kCart; ++i) {
+      limit_speed_ = limit_speed_ || p.xdot_M_max(i) < big;
+      limit_change_ = limit_change_ || p.xddot_M_max(i) < big;
+    }
+    for (int i = 0; i < kJoints; ++i) limit_accel_ = limit_accel_ || p.thetaddot_max(i) < big;
     configured_ = true;
     return ConfigStatus::kOk;
   }
@@ -169,8 +177,8 @@ class NtrfcController {
     out.F_M = kin_.wrench_to_control_frame(F_S);
     NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
     // Limits on the summed command: its speed, then its change per tick.
-    scale_to_rate_limits<Scalar, kCart>(rates.xdot_M, params_.xdot_M_max);
-    for (int i = 0; i < kCart; ++i) {
+    if (limit_speed_) scale_to_rate_limits<Scalar, kCart>(rates.xdot_M, params_.xdot_M_max);
+    for (int i = 0; limit_change_ && i < kCart; ++i) {
       const Scalar dmax = params_.xddot_M_max(i) * params_.dt_s;
       const Scalar d = rates.xdot_M(i) - xdot_M_prev_(i);
       if (d > dmax) rates.xdot_M(i) = xdot_M_prev_(i) + dmax;
@@ -186,10 +194,12 @@ class NtrfcController {
       return;
     }
     // Joint acceleration: scale the change of the rate vector so that no joint exceeds its limit.
-    JointVec dthetadot = thetadot - thetadot_prev_;
-    JointVec dmax = params_.thetaddot_max * params_.dt_s;
-    scale_to_rate_limits<Scalar, kJoints>(dthetadot, dmax);
-    thetadot = thetadot_prev_ + dthetadot;
+    if (limit_accel_) {
+      JointVec dthetadot = thetadot - thetadot_prev_;
+      JointVec dmax = params_.thetaddot_max * params_.dt_s;
+      scale_to_rate_limits<Scalar, kJoints>(dthetadot, dmax);
+      thetadot = thetadot_prev_ + dthetadot;
+    }
     xdot_M_prev_ = rates.xdot_M;
     // The operator's commanded acceleration, for the optional inertial compensation next tick.
     // Not that of xdot_M: xdot_M depends on F_M, and feeding its derivative back into F_M is a
@@ -263,6 +273,7 @@ class NtrfcController {
   CartVec xdot_M_prev_ = CartVec::Zero();    ///< the summed command last tick (rate-of-change limit)
   JointVec thetadot_prev_ = JointVec::Zero();  ///< the joint rates last tick (acceleration limit)
   bool accel_primed_ = false;
+  bool limit_speed_ = false, limit_change_ = false, limit_accel_ = false;
   bool configured_ = false;
   bool armed_ = false;
 };

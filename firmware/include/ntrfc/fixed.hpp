@@ -38,7 +38,8 @@ class Fixed {
 
   constexpr Fixed() = default;
   explicit Fixed(double v) : raw_(from_wide_double(v * static_cast<double>(kOne))) {}
-  explicit Fixed(float v) : Fixed(static_cast<double>(v)) {}
+  /// From float in float arithmetic (no double: the M4F's FPU is single precision).
+  explicit Fixed(float v) : raw_(from_wide_float(v * static_cast<float>(kOne))) {}
   explicit Fixed(int v) : raw_(saturate(static_cast<std::int64_t>(v) * kOne)) {}
   explicit Fixed(long v) : raw_(saturate(static_cast<std::int64_t>(v) * kOne)) {}
 
@@ -106,6 +107,15 @@ class Fixed {
   static constexpr std::int64_t round_shift(std::int64_t v, int s) {
     const std::int64_t half = std::int64_t{1} << (s - 1);
     return v >= 0 ? (v + half) >> s : -((-v + half) >> s);
+  }
+  static std::int32_t from_wide_float(float scaled) {
+    if (!(scaled == scaled)) {
+      ++fixed_overflows();
+      return 0;
+    }
+    if (scaled >= 2147483520.0f) return saturate(std::int64_t{1} << 40);  // the largest float below 2^31
+    if (scaled <= -2147483648.0f) return saturate(-(std::int64_t{1} << 40));
+    return static_cast<std::int32_t>(scaled < 0 ? scaled - 0.5f : scaled + 0.5f);
   }
   static std::int32_t from_wide_double(double scaled) {
     if (!(scaled == scaled)) {  // NaN: there is no fixed-point NaN; count it and read 0
