@@ -56,8 +56,9 @@ TEST_F(FixedTest, MultiplyAndDivideRoundToNearest) {
       const Q16 qa(a), qb(b);
       const double da = static_cast<double>(qa), db = static_cast<double>(qb);
       EXPECT_NEAR(static_cast<double>(qa * qb), da * db, 0.5 * lsb + 1e-12) << a << " * " << b;
-      if (std::fabs(db) > 0.01 && std::fabs(da / db) < 30000)
+      if (std::fabs(db) > 0.01 && std::fabs(da / db) < 30000) {
         EXPECT_NEAR(static_cast<double>(qa / qb), da / db, 0.5 * lsb + 1e-12) << a << " / " << b;
+      }
     }
   EXPECT_EQ(ntrfc::fixed_overflows(), 0u);
 }

@@ -2,7 +2,7 @@
 // current). The recorded 6-dof self-test: 80 ticks of inputs and the double core's outputs
 // (step6_setting.hpp). Ticks running: 80 of 80; smallest sigma_min 0.000909 (damping below 0.04).
 // The float core on the host (x86-64), against the same reference, error / full scale:
-//   thetadot_C 6.04e-05, theta_C 3.80e-07, effort 5.57e-06, F_M 6.69e-07, sigma_min 5.83e-07
+//   thetadot_C 5.93e-05, theta_C 3.80e-07, effort 5.48e-06, F_M 6.69e-07, sigma_min 5.83e-07
 #pragma once
 
 namespace step6 {
