@@ -17,6 +17,17 @@ if(NTRFC_SANITIZE)
   add_compile_definitions(NTRFC_SANITIZE=1)
 endif()
 
+# libFuzzer harnesses of the decoders and loaders (tests/fuzz, preset fuzz): clang only, every
+# translation unit instrumented for the fuzzer and under ASan + UBSan.
+option(NTRFC_FUZZ "Build the libFuzzer harnesses (clang; with NTRFC_BUILD_HOST off)" OFF)
+if(NTRFC_FUZZ)
+  if(NTRFC_BUILD_HOST)
+    message(FATAL_ERROR "NTRFC_FUZZ builds the harnesses alone: configure it with NTRFC_BUILD_HOST=OFF (preset fuzz)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
@@ -32,4 +43,9 @@ if(NTRFC_BUILD_HOST)
   add_subdirectory(tests)
   find_package(benchmark REQUIRED)
   add_subdirectory(tools/bench)
+endif()
+
+if(NTRFC_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
