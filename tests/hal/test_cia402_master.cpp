@@ -2,6 +2,7 @@
 #include "ntrfc/hal/canopen/cia402_master.hpp"
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -137,6 +138,25 @@ TEST(Cia402Master, SdoAbortAndMissingDrivesAreFaults) {
   quiet.master->start();
   quiet.run_until(MasterPhase::kConfigured, 2000);
   EXPECT_EQ(quiet.master->fault(), MasterFault::kBootUpTimeout);
+}
+
+// The reading minus the zero offset overflowed 32 bits near the encoder's limits (found by
+// tests/fuzz/fuzz_canopen: undefined behaviour, and a position of the wrong sign).
+TEST(Cia402Master, PositionNearTheEncoderLimitsDoesNotOverflow) {
+  Bus bus;
+  Bus::Endpoint master_ep, drive_ep;
+  bus.attach(master_ep);
+  bus.attach(drive_ep);
+  const std::array<Cia402DriveConfig, 1> cfg{{{1, 1000.0, 1000}}};
+  Cia402Master<1> m(master_ep, cfg, Cia402MasterConfig{});
+  for (const std::int32_t p : {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()}) {
+    std::uint8_t d[6];
+    cia301::put_le(d, 0x0027, 2);
+    cia301::put_le(d + 2, static_cast<std::uint32_t>(p), 4);
+    ASSERT_TRUE(drive_ep.send(CanFrame::standard(cia301::kTpdo1Base + 1, 6, d)));
+    m.receive();
+    EXPECT_EQ(m.position_rad(0), (static_cast<double>(p) - 1000.0) / 1000.0);
+  }
 }
 
 }  // namespace

@@ -200,7 +200,9 @@ class Cia402Master {
   std::uint16_t emcy_code() const { return emcy_code_; }
   std::uint16_t statusword(int i) const { return st_[i].statusword; }
   double position_rad(int i) const {
-    return static_cast<double>(st_[i].position_counts - drives_[i].zero_counts) / drives_[i].counts_per_rad;
+    // In double: the difference of two int32 readings can exceed 32 bits (encoder near a limit).
+    return (static_cast<double>(st_[i].position_counts) - static_cast<double>(drives_[i].zero_counts)) /
+           drives_[i].counts_per_rad;
   }
   std::int32_t target_counts(int i) const { return st_[i].target_counts; }
   /// TPDO1s received from drive i so far.
