@@ -1,5 +1,6 @@
 #include "ntrfc/hal/master_link.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -120,6 +121,21 @@ TEST(MasterLink, ForceReflectionGoesBack) {
   ASSERT_TRUE(decode3(f, kForceLsb, v, seq));
   EXPECT_NEAR(v[0], -4.44, 1e-12);
   EXPECT_NEAR(v[1], 2.5, 1e-12);
+}
+
+// A NaN force (or rate) has no count: converting it to int16 was undefined behaviour (found by
+// tests/fuzz/fuzz_master_link). It is sent as 0 and flagged; infinities clip.
+TEST(MasterLink, NanIsSentAsZeroAndInfinityClips) {
+  bool clipped = false;
+  EXPECT_EQ(to_counts(std::nan(""), kForceLsb, clipped), 0);
+  EXPECT_TRUE(clipped);
+  const double v[3] = {std::nan(""), INFINITY, -INFINITY};
+  double back[3];
+  std::uint8_t seq;
+  ASSERT_TRUE(decode3(encode3(0x302, v, kForceLsb, 1), kForceLsb, back, seq));
+  EXPECT_EQ(back[0], 0.0);
+  EXPECT_EQ(back[1], 32767 * kForceLsb);
+  EXPECT_EQ(back[2], -32768 * kForceLsb);
 }
 
 }  // namespace

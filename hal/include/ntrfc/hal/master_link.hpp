@@ -13,6 +13,7 @@
 // `timeout_ticks` control ticks is a lost link (kFault): the supervisor then ramps the rate to 0.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "ntrfc/hal/can/bus.hpp"
@@ -33,6 +34,10 @@ constexpr std::uint8_t crc8(const std::uint8_t* p, int n, std::uint8_t crc = 0) 
 
 inline std::int16_t to_counts(double v, double lsb, bool& clipped) {
   double c = v / lsb;
+  if (std::isnan(c)) {  // no value to send: zero, flagged (a NaN has no integer conversion)
+    clipped = true;
+    return 0;
+  }
   c = c < 0 ? c - 0.5 : c + 0.5;
   if (c > 32767) { clipped = true; return 32767; }
   if (c < -32768) { clipped = true; return -32768; }
