@@ -65,6 +65,11 @@ bool parse_candump(const std::string& line, CanFrame& f, std::string& iface, std
       return false;
     }
   }
+  // The time must fit the frame's 64-bit nanoseconds (a millisecond epoch, say, does not).
+  if (usec > 999999ull || sec > (UINT64_MAX - usec * 1000ull) / 1000000000ull) {
+    error = "timestamp out of range: microseconds 0 to 999999, the time below 2^64 ns";
+    return false;
+  }
   iface = ifbuf;
   f.timestamp_ns = sec * 1000000000ull + usec * 1000ull;
   const std::string fr(rest);
@@ -93,7 +98,12 @@ bool parse_candump(const std::string& line, CanFrame& f, std::string& iface, std
     }
     f.id = id;
   } else if (id & CanFrame::kErrorFlag) {
-    f.id = id;  // an error frame: flag and class bits as candump prints them
+    // An error frame: flag and class bits as candump prints them, never the EFF or RTR flag.
+    if (id & (CanFrame::kExtendedFlag | CanFrame::kRtrFlag)) {
+      error = "error frame identifier above 0x3FFFFFFF";
+      return false;
+    }
+    f.id = id;
   } else {
     if (id > CanFrame::kExtendedMask) {
       error = "extended identifier above 0x1FFFFFFF";

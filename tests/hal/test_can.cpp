@@ -114,6 +114,11 @@ TEST(Candump, BadLinesSayWhy) {
       {"(1.0) can0 12G#00", "is not hexadecimal"},
       {"(1.0) can0 12300", "has no '#'"},
       {"(1.0) can0 123#00 extra", "unexpected text after the frame"},
+      // The time wrapped around 2^64 ns without a word (found by tests/fuzz/fuzz_candump).
+      {"(1436509650905.249713) can0 123#00", "timestamp out of range"},  // a millisecond epoch
+      {"(1.1000000) can0 123#00", "timestamp out of range"},
+      // An error frame with the EFF or RTR flag, which format_candump cannot write back (fuzz_candump).
+      {"(1.0) can0 FA7E1400#00", "error frame identifier above 0x3FFFFFFF"},
   };
   for (const auto& [line, why] : bad) {
     CanFrame f;
