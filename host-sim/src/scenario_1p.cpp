@@ -7,6 +7,8 @@
 
 #include <toml++/toml.h>
 
+#include "ntrfc/board/one_line.hpp"
+
 namespace ntrfc::sim {
 namespace {
 
@@ -154,7 +156,7 @@ ScenarioLoad load_scenario_1p(const std::string& path, const std::vector<std::st
   ScenarioLoad out;
   auto fail = [&](const std::string& where, const std::string& msg) {
     out.ok = false;
-    out.error = where + ": " + msg;
+    out.error = board::one_line(where + ": " + msg);
     return out;
   };
 

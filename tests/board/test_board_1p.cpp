@@ -124,6 +124,8 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"can.interface=\"\"", "can.interface: must be an interface name"},
       {"master.reflect=1", "master.reflect: must be true or false"},
       {"board.colour=\"red\"", "board.colour: unknown field"},
+      // A quoted newline stays on the error's one line (found by tests/fuzz/fuzz_board_config).
+      {"board.model=\"p\\nq\"", "board.model: must be \"1p\" (got \"p\\x0Aq\""},
   };
   for (const auto& c : cases) {
     const auto r = board::load_board_config(kConfig, {c.override_});

@@ -102,7 +102,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ramp_time = 1.0 ", "ramp_time = 1.0\nspeed = 3\n", "operator.speed: unknown field"},
         BadInput{"\\[run\\]", "[walls]\nn = 1\n[run]", "walls: unknown section"},
         BadInput{"duration = 5.0 ", "duration = = 5.0 ",
-                 "line 31: Error while parsing value: could not determine value type"}),
+                 "line 31: Error while parsing value: could not determine value type"},
+        // Text quoted from the file keeps the error on one line (found by tests/fuzz/fuzz_scenario).
+        BadInput{"m = 1.0 ", "m = -n\n", "line 5: Error while parsing floating-point: expected 'nan', saw '-n\\x0A'"},
+        BadInput{"contact = \"unilateral\"", "contact = \"a\\nb\"",
+                 "environment.contact: must be \"unilateral\" or \"attached\" (got \"a\\x0Ab\")"}),
     [](const ::testing::TestParamInfo<BadInput>& i) { return "case" + std::to_string(i.index); });
 
 TEST(Scenario1P, QuadraticConditionNamesTheStableRange) {

@@ -11,6 +11,8 @@
 
 #include <toml++/toml.h>
 
+#include "ntrfc/board/one_line.hpp"
+
 namespace ntrfc::board {
 
 double JointConfig::counts_per_unit() const {
@@ -188,7 +190,7 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
     std::fclose(f);
   } else {
-    out.error = path + ": cannot read the file: " + std::strerror(errno);
+    out.error = one_line(path + ": cannot read the file: " + std::strerror(errno));
     return out;
   }
   try {
@@ -196,13 +198,13 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << path << ": line " << e.source().begin.line << ": " << e.description();
-    out.error = os.str();
+    out.error = one_line(os.str());
     return out;
   }
   std::string ov_error;
   apply_overrides(doc, overrides, ov_error);
   if (!ov_error.empty()) {
-    out.error = ov_error;
+    out.error = one_line(ov_error);
     return out;
   }
 
@@ -348,7 +350,7 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   }
 
   if (!r.ok()) {
-    out.error = path + ": " + r.error;
+    out.error = one_line(path + ": " + r.error);
     return out;
   }
   out.ok = true;
