@@ -4,6 +4,10 @@
 # the Cortex-M images under qemu-system-arm, the aarch64 GoogleTest suites under qemu-user.
 # Not in the sanitizer build (one run of them is enough).
 option(NTRFC_CROSS "Build the cross presets with the host build and run their tests under qemu" ON)
+# The aarch64 build (about 8 minutes of compiling on 2 cores: GoogleTest, the HAL and board suites
+# for another instruction set) is kept out of the default run to hold CI well under 30 minutes;
+# run it with `tools/ntrfc build aarch64 && ctest --preset aarch64`, or turn this on.
+option(NTRFC_CROSS_AARCH64 "Also build the aarch64 preset with the host build and run its suites under qemu-user" OFF)
 
 # The recorded 6-dof self-test of the Cortex-M images: its generator, and a test that the
 # committed header is what the generator writes today.
@@ -19,7 +23,11 @@ add_test(NAME cm_step6_vectors_current
 if(NOT NTRFC_CROSS OR NTRFC_SANITIZE)
   return()
 endif()
-foreach(preset cortex-m4f cortex-m7 cortex-m3 aarch64)
+set(cross_presets cortex-m4f cortex-m7 cortex-m3)
+if(NTRFC_CROSS_AARCH64)
+  list(APPEND cross_presets aarch64)
+endif()
+foreach(preset ${cross_presets})
   add_custom_target(cross-${preset} ALL
     COMMAND ${CMAKE_COMMAND} -DPRESET=${preset} -DSOURCE=${PROJECT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/build_preset.cmake
