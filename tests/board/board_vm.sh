@@ -5,7 +5,8 @@
 # force reflection at the station and a bus log.
 # Timing under emulation: qemu's TCG runs the guest tens of times slower than the host and a
 # loaded host can starve it for a few hundred ms, so the heartbeat timeout is raised to 1 s and
-# the overrun watchdog (3 in a row on hardware) to 1000 and the F/T stale limit to 100 ticks here: the protocol path is what this test
+# the overrun watchdog (3 in a row on hardware) to 1000, the F/T stale limit to 100 ticks and the
+# master-link timeout to 500 ms here: the protocol path is what this test
 # is for; the overruns it sees are counted and printed, not hidden.
 #   board_vm.sh ROOT NTRFC_BOARD NTRFC_SIM
 set -euo pipefail
@@ -15,7 +16,7 @@ trap 'rm -rf "$work"' EXIT
 cat >"$work/guest.sh" <<'GUEST'
 ./ntrfc-sim --board 1p_vcan.toml --scenario 1p_paper.toml --json >/tmp/sim.json 2>/tmp/sim.err &
 sleep 0.5
-./ntrfc-board 1p_vcan.toml --board.duration=8 --servo.heartbeat_timeout_ms=1000 --supervisor.overruns_in_row=1000 --ft.stale_ticks=100 --json --log.candump=/tmp/bus.log >/tmp/board.json; rc=$?
+./ntrfc-board 1p_vcan.toml --board.duration=8 --servo.heartbeat_timeout_ms=1000 --supervisor.overruns_in_row=1000 --ft.stale_ticks=100 --master.timeout_ms=500 --json --log.candump=/tmp/bus.log >/tmp/board.json; rc=$?
 wait
 cat /tmp/sim.err
 echo "BOARD $(cat /tmp/board.json)"
