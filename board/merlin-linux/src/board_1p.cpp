@@ -279,8 +279,8 @@ void Board1P::running() {
   } else {
     f_ring_[valid_steps_ % f_ring_.size()] = out.F_M(0);
     ++valid_steps_;
+    xdot_C_ = out.xdot_M(0) + out.xdot_F(0);  // s xdot_C: the operator's part of the sum (a held step has none)
   }
-  xdot_C_ = out.xdot_M(0) + out.xdot_F(0);  // s xdot_C: the operator's part of the sum
   if (config_.master_reflect) {
     Cartesian<Scalar, 6> F = Cartesian<Scalar, 6>::Zero();
     F(config_.master_axis < 3 ? config_.master_axis : 0) = out.F_M(0);
