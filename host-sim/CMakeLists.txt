@@ -7,7 +7,8 @@ add_library(ntrfc_sim STATIC
   src/run_1p.cpp
   src/tune_1p.cpp
   src/report_io.cpp
-  src/station_1p.cpp)
+  src/station_1p.cpp
+  src/toml_overrides.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
 target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::board_linux Eigen3::Eigen
                       PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
@@ -23,4 +24,24 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_executable(ntrfc-sim src/main_sim.cpp)
   target_link_libraries(ntrfc-sim PRIVATE ntrfc_sim ntrfc::socketcan)
   target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
+endif()
+
+# The 6-dof laboratory on MuJoCo (Debian's libmujoco-dev; desktop builds only).
+if(NOT CMAKE_CROSSCOMPILING)
+  # Debian's mujocoConfig.cmake names /usr/include/libqhull_r (a package MuJoCo's users do not
+  # need): the library and its header are found directly instead.
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+  find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+  add_library(ntrfc_sim6 STATIC
+    src/arm_plant_6dof.cpp
+    src/run_6dof.cpp
+    src/scenario_6dof.cpp)
+  target_include_directories(ntrfc_sim6 PUBLIC include)
+  target_include_directories(ntrfc_sim6 SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY} PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_options(ntrfc_sim6 PRIVATE -Wall -Wextra -Wshadow)
+
+  add_executable(ntrfc-6dof src/main_6dof.cpp)
+  target_link_libraries(ntrfc-6dof PRIVATE ntrfc_sim6)
+  target_compile_options(ntrfc-6dof PRIVATE -Wall -Wextra -Wshadow)
 endif()

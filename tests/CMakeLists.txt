@@ -106,3 +106,9 @@ if(NTRFC_HOST_TOOLS)
 
   add_subdirectory(cross)
 endif()
+
+# The 6-dof laboratory on MuJoCo (issue 4): desktop builds only.
+if(NOT CMAKE_CROSSCOMPILING)
+  ntrfc_test(test_sim_6dof host-sim/test_sim_6dof.cpp)
+  target_link_libraries(test_sim_6dof PRIVATE ntrfc_sim6)
+endif()

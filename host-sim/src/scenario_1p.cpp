@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <sstream>
 
 #include <toml++/toml.h>
 
 #include "ntrfc/board/one_line.hpp"
+#include "toml_overrides.hpp"
 
 namespace ntrfc::sim {
 namespace {
@@ -160,70 +160,26 @@ ScenarioLoad load_scenario_1p(const std::string& path, const std::vector<std::st
     return out;
   };
 
+  // Where each field's value came from (the file or a command-line override), for messages.
   toml::table doc;
-  try {
-    doc = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << "line " << e.source().begin.line << ": " << e.description();
-    return fail(path, os.str());
-  }
-
-  // Where each field's value came from, for the error message.
   std::map<std::string, std::string> origin;
-
-  // Command-line overrides replace (or add) fields before validation.
-  for (const std::string& ov : overrides) {
-    const auto eq = ov.find('=');
-    const std::string key = ov.substr(0, eq);
-    const std::string where = "command line (--" + key + ")";
-    if (eq == std::string::npos) return fail(where, "expected --section.field=value");
-    const auto dot = key.find('.');
-    const Field* field = nullptr;
-    for (const auto& f : fields()) if (name_of(f) == key) field = &f;
-    if (dot == std::string::npos || !field) return fail(where, key + ": unknown field");
-    const std::string value = ov.substr(eq + 1);
-    toml::table parsed;
-    try {
-      parsed = toml::parse("v = " + value);
-    } catch (const toml::parse_error&) {
-      parsed = toml::table{{"v", value}};  // a bare word: take it as a string
-    }
-    toml::table* sec = doc[field->section].as_table();
-    if (!sec) {
-      doc.insert_or_assign(field->section, toml::table{});
-      sec = doc[field->section].as_table();
-    }
-    sec->insert_or_assign(field->key, *parsed.get("v"));
-    origin[key] = where;
+  std::string why = load_document(path, overrides, scenario_1p_fields(), doc, origin);
+  if (!why.empty()) {
+    out.error = board::one_line(why);
+    return out;
   }
 
   Scenario1P s;
   s.source = path;
-  // Unknown sections and fields.
-  for (const auto& [sec_name, sec_node] : doc) {
-    const std::string sec(sec_name.str());
-    const toml::table* t = sec_node.as_table();
-    bool known_sec = false;
-    for (const auto& f : fields()) known_sec |= sec == f.section;
-    if (!known_sec || !t) return fail(path, sec + ": unknown section");
-    for (const auto& [key, node] : *t) {
-      const std::string name = sec + "." + std::string(key.str());
-      bool known = false;
-      for (const auto& f : fields()) known |= name == name_of(f);
-      if (!known) return fail(path, name + ": unknown field");
-    }
-  }
   // Every field present, typed and in range.
   for (const auto& f : fields()) {
     const std::string name = name_of(f);
-    const std::string where = origin.count(name) ? origin[name] : path;
     const toml::node* node = doc[f.section][f.key].node();
     if (!node) return fail(path, name + ": missing");
-    const std::string why = read_field(f, *node, s);
-    if (!why.empty()) return fail(where, name + ": " + why);
+    why = read_field(f, *node, s);
+    if (!why.empty()) return fail(origin.count(name) ? origin[name] : path, name + ": " + why);
   }
-  const std::string why = validate_scenario_1p(s);
+  why = validate_scenario_1p(s);
   if (!why.empty()) {
     const std::string field = why.substr(0, why.find_first_of(" :"));
     return fail(origin.count(field) ? origin[field] : path, why);

@@ -3,11 +3,13 @@
 set(NTRFC_FUZZ_SECONDS 10 CACHE STRING "length of each harness's ctest run, in seconds")
 find_package(tomlplusplus REQUIRED)
 
-# The two loaders and what they call, without the rest of host-sim and the board (keeps the
+# The loaders and what they call, without the rest of host-sim and the board (keeps the
 # sanitized clang build short). Routh-Hurwitz code is plain arithmetic: -O0 compiles its
 # Eigen-heavy neighbours fast.
 add_library(ntrfc_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/host-sim/src/scenario_1p.cpp
+  ${PROJECT_SOURCE_DIR}/host-sim/src/scenario_6dof.cpp
+  ${PROJECT_SOURCE_DIR}/host-sim/src/toml_overrides.cpp
   ${PROJECT_SOURCE_DIR}/host-sim/src/stability_1p.cpp
   ${PROJECT_SOURCE_DIR}/board/merlin-linux/src/board_config.cpp)
 target_include_directories(ntrfc_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR}/host-sim/include
@@ -36,6 +38,7 @@ ntrfc_fuzzer(master_link ntrfc::hal)
 ntrfc_fuzzer(candump ntrfc::can_log)
 ntrfc_fuzzer(pcap ntrfc::can_log)
 ntrfc_fuzzer(scenario ntrfc_fuzz_loaders)
+ntrfc_fuzzer(scenario_6dof ntrfc_fuzz_loaders)
 ntrfc_fuzzer(board_config ntrfc_fuzz_loaders)
 
 # Writes the binary seeds of corpus/ (not part of the test run; see write_seeds.cpp).

@@ -1,0 +1,110 @@
+// The 6-dof plant on MuJoCo: the arm generated from the firmware's own chain model (one source,
+// so the simulated arm and the controller's kinematics cannot drift), the wrist F/T sensor as
+// MuJoCo force/torque sensors at the sensor site, the L-shaped peg holder with the peg on a
+// spring along its X axis, and the taskboard the scenario places. Position-mode (CSP) servo
+// amplifiers close their loops at the physics rate; in torque mode the firmware's effort is
+// applied instead.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "ntrfc/rigid.hpp"
+#include "ntrfc/serial_chain_kinematics.hpp"
+#include "ntrfc/sim/scenario_6dof.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace ntrfc::sim {
+
+using Wrench6 = Vec<double, 6>;
+using Q6 = Joints<double, 6>;
+
+/// The controller's view of the laboratory, derived from the scenario: the chain, the sensor and
+/// tool frames and the payload (holder + peg) outboard of the sensor. A board reads the same
+/// from its configuration.
+SerialChainConfig<double, 6> lab_kinematics(const Scenario6& s);
+
+/// The MJCF text of the laboratory (arm, sensor, tool, environment) for a scenario.
+std::string lab_mjcf(const Scenario6& s);
+
+/// A position-mode amplifier per joint: linear interpolation of the target over the period,
+/// PID with velocity feed-forward, gains from the bandwidth and the joint's inertia at the start
+/// pose, velocity and torque limits, following-error detection (then it holds where it is).
+struct CspAmps {
+  Q6 kp = Q6::Zero(), kd = Q6::Zero(), ki = Q6::Zero();
+  Q6 integral = Q6::Zero();
+  Q6 target_prev = Q6::Zero(), target = Q6::Zero();
+  double t_target_s = 0;    ///< when the current target arrived
+  bool fault = false;
+  int fault_joint = -1;
+  double worst_following_error_rad = 0;
+};
+
+class ArmPlant6 {
+ public:
+  ArmPlant6();
+  ~ArmPlant6();
+  ArmPlant6(const ArmPlant6&) = delete;
+  ArmPlant6& operator=(const ArmPlant6&) = delete;
+
+  /// Builds the model for `s` and puts the arm at rest at its start pose, held by the amps.
+  /// "" on success, otherwise MuJoCo's reason.
+  std::string load(const Scenario6& s);
+
+  /// Advances one physics step: the amps (CSP) or the given effort (torque mode) drive the joints.
+  void step();
+
+  double t_s() const;
+  Q6 q() const;
+  Q6 qdot() const;
+  /// The joint torques gravity (and the small velocity terms) need now: a board's feed-forward.
+  Q6 gravity_Nm() const;
+  /// The wrench the tool exerts on the arm at the sensor, in {S} (force N, moment N m about the
+  /// sensor origin): what an ideal sensor reads, before noise, bias and quantisation.
+  Wrench6 wrench_S_true() const;
+  /// The sensor's reading: true wrench + bias + white noise, quantised to counts.
+  Wrench6 wrench_S_measured();
+
+  /// CSP: a new target (joint positions at the next SYNC). Torque mode: the effort to apply.
+  void command_position(const Q6& theta_C);
+  void command_effort(const Q6& effort_Nm);
+  const CspAmps& amps() const { return amps_; }
+  void set_amps_enabled(bool on) { amps_enabled_ = on; }
+
+  /// The tool point (peg tip centre) and the peg's axis in the base frame, from the simulation.
+  Vec3<double> peg_tip_B() const;
+  Vec3<double> peg_axis_B() const;
+  /// The tool frame at the start pose, from the firmware's kinematics (the environment is
+  /// placed relative to it).
+  const Transform<double>& tool_start_B() const { return T_B_T0_; }
+  double spring_deflection_m() const;
+  /// Largest normal force of any single contact of the peg now, N.
+  double contact_normal_N() const;
+  int contacts() const;
+
+  const mjModel_* model() const { return m_; }
+  mjData_* data() { return d_; }
+
+ private:
+  void amps_torque(double* tau);
+
+  Scenario6 s_;
+  mjModel_* m_ = nullptr;
+  mjData_* d_ = nullptr;
+  CspAmps amps_;
+  bool amps_enabled_ = true;
+  Q6 effort_ = Q6::Zero();
+  std::array<int, 6> qadr_{}, dadr_{};
+  int spring_qadr_ = -1;
+  int force_adr_ = -1, torque_adr_ = -1;
+  int peg_body_ = -1, peg_geom_ = -1, tip_site_ = -1;
+  Transform<double> T_B_T0_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace ntrfc::sim

@@ -1,0 +1,68 @@
+// Runs a 6-dof scenario: the firmware's NtrfcController with the serial-chain kinematics behind
+// the HAL's ControlTick, the MuJoCo laboratory behind the simulated devices (servo amps, wrist
+// F/T sensor, master), the physics advanced between ticks.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ntrfc/sim/scenario_6dof.hpp"
+
+namespace ntrfc::sim {
+
+using Sample6 = std::array<double, 6>;
+
+/// One sample per control tick, taken after the tick.
+struct Trace6 {
+  std::vector<double> t_s;
+  std::vector<Sample6> xdot_C;    ///< operator command in {M} (m/s, rad/s)
+  std::vector<Sample6> F_M;       ///< the controller's wrench in {M} (N, N m)
+  std::vector<Sample6> x_T0;      ///< peg-tip displacement (m) and axis turn (rad) in the start tool frame
+  std::vector<Sample6> theta_C, theta_A;
+  std::vector<double> sigma_min, depth_m;
+  std::vector<std::array<double, 3>> reflection_N;  ///< the force sent to the master
+};
+
+struct Summary6 {
+  bool ok = false;              ///< ran to the end (no NaN, no amplifier fault)
+  std::string error;            ///< why the run could not start (model, configuration), else ""
+  int ticks = 0;
+  // Steady state: means over the last second of the run, on the translational axes of {M}.
+  Arr3 F_ss_N{};                ///< measured (the controller's F_M)
+  Arr3 F_theory_N{};            ///< s xdot_C / K_F with the final command (0 where K_F = 0); phantom: phantom_theory_N
+  Arr3 F_err_pct{};             ///< 100 (measured - theory) / theory (0 where the theory is 0)
+  Arr3 M_ss_Nm{};
+  Arr3 x_final_m{};             ///< peg-tip displacement at the end, start tool frame
+  double max_force_N = 0;       ///< largest |f_M| during the run
+  double max_moment_Nm = 0;     ///< largest |m_M|
+  double max_contact_N = 0;     ///< largest single contact normal force, from MuJoCo
+  double spring_final_m = 0;
+  // Hole scenarios.
+  double depth_final_m = 0, depth_max_m = 0;
+  bool inserted = false;        ///< the tip reached the hole's bottom within 1 mm
+  // Smoothness and health.
+  double max_joint_rate_rad_s = 0;
+  double max_rate_step_rad_s = 0;   ///< largest tick-to-tick change of any commanded joint rate
+  double min_sigma = 0;
+  double min_q5_abs_rad = 0;        ///< closest approach of joint 5 to its singular 0
+  Sample6 q_final_rad{};
+  bool any_nan = false;
+  int held_ticks = 0;
+  bool amp_fault = false;
+  int amp_fault_joint = -1;
+  double worst_following_error_rad = 0;
+  // Force reflection: largest |F_master - reflect_scale F_M| over the run (N).
+  double reflection_err_N = 0;
+  Arr3 phantom_theory_N{};      ///< phantom master: the steady force with the hand's reaction
+  Arr3 hand_final_N{};          ///< phantom master: the hand's force on the stylus at the end
+  // Speed.
+  double wall_s = 0;
+  double real_time_factor = 0;
+};
+
+/// Runs the scenario. `trace` (optional) receives every tick.
+Summary6 run_6dof(const Scenario6& s, Trace6* trace = nullptr);
+
+}  // namespace ntrfc::sim

@@ -1,0 +1,126 @@
+// A 6-dof scenario: the paper's section-4 laboratory (a Merlin arm with a wrist F/T sensor, the
+// L-shaped peg holder with its spring along the peg's X axis, a taskboard) on MuJoCo, read from a
+// TOML file (host-sim/scenarios/6dof_*.toml), each field overridable as --section.field=value.
+//
+// Units: SI inside. The file uses the paper's English units where the paper gives its numbers
+// (operator.linear_in_per_s, ntrfc.K_F_lin_in_per_lbf_s) and degrees for angles; the field's
+// name says its unit, and the loader converts at the edge.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ntrfc/sim/scenario_1p.hpp"
+
+namespace ntrfc::sim {
+
+inline constexpr double kMetrePerInch = 0.0254;
+inline constexpr double kNewtonPerLbf = 4.4482216152605;
+
+using Arr3 = std::array<double, 3>;
+using Arr6 = std::array<double, 6>;
+
+enum class ServoMode { kCsp, kTorque };
+enum class MasterKind { kScripted, kPhantom };
+enum class Environment6 { kNone, kCorner, kHole };
+
+struct Scenario6 {
+  std::string source;
+
+  // [run]
+  double control_rate_hz = 1000;
+  double duration_s = 10;
+  double physics_step_s = 0.0005;
+  ScalarKind scalar = ScalarKind::kDouble;  ///< double or float (the 6-dof fixed-point path is MixedPrecision, not run here)
+  std::uint64_t seed = 1;
+
+  // [arm] the Merlin MR6500 (firmware/include/ntrfc/robots.hpp) with the estimates of docs/sim-6dof.md
+  Arr6 start_q_rad{0, 0.174532925199, -0.174532925199, 0, 0.523598775598, 0};  ///< file: start_q_deg
+  Arr6 armature_kgm2{0.784, 2.325, 0.577, 0.191, 0.171, 0.194};  ///< reflected rotor inertia J_m G^2 (PUMA 560)
+  Arr6 joint_damping_Nms{5.80, 9.50, 3.98, 0.412, 0.427, 0.216};  ///< viscous friction B G^2 (PUMA 560)
+  Arr6 joint_friction_Nm{26.0, 10.6, 6.36, 1.07, 0.853, 0.555};  ///< Coulomb |T_c| G (PUMA 560), MuJoCo frictionloss
+
+  // [tool] the L-shaped holder on the sensor, and the peg on its spring
+  Arr3 tool_xyz_m{-0.2, 0, -0.08};  ///< tool point (peg tip centre) in the flange frame
+  Arr3 tool_rpy_rad{0, 0, 3.14159265358979};  ///< tool orientation in the flange frame (file: rpy_deg); its X is the peg's axis
+  double holder_mass_kg = 0.5;
+  double peg_mass_kg = 0.1;
+  double peg_length_m = 0.1;
+  double peg_diameter_m = 0.0127;
+  double spring_N_per_m = 20000;
+  double spring_damping_Ns_per_m = 40;
+  double spring_travel_m = 0.01;
+
+  // [ft] the wrist sensor: MuJoCo force/torque sensors at the sensor site
+  double noise_N = 0, noise_Nm = 0;   ///< standard deviation of white noise per axis
+  Arr3 bias_N{}, bias_Nm{};
+  double counts_per_N = 0, counts_per_Nm = 0;  ///< quantisation (0: none)
+  bool tare = true;                   ///< tare at the start (removes the bias)
+
+  // [servo]
+  ServoMode servo_mode = ServoMode::kCsp;
+  double bandwidth_hz = 20;           ///< CSP position loop
+  double damping_ratio = 1.0;
+  Arr6 velocity_limit_rad_s{1.5708, 1.5708, 1.5708, 3.1416, 3.1416, 3.1416};  ///< file: velocity_limit_deg_s
+  Arr6 torque_limit_Nm{150, 250, 150, 60, 60, 60};  ///< estimates (docs/sim-6dof.md)
+  double following_error_rad = 0.05;  ///< file: following_error_deg
+  Arr6 kP_Nm_per_rad{20000, 40000, 10000, 1500, 1500, 1500};  ///< the firmware's PD (torque mode)
+  Arr6 kD_Nms_per_rad{400, 800, 200, 20, 20, 20};
+
+  // [ntrfc]
+  Arr3 K_F_lin_m_per_Ns{};            ///< file: K_F_lin_in_per_lbf_s
+  Arr3 K_F_ang_rad_per_Nms{};
+  double deadband_N = 0, deadband_Nm = 0;
+  double lowpass_hz = 0;
+  double sigma_threshold = 0.04, lambda_max = 0.04;
+  bool payload_compensation = true;
+
+  // [operator] per-axis rate profiles in {M}: 0 until start, ramp, hold for hold_s (0: to the end), ramp down
+  MasterKind master = MasterKind::kScripted;
+  Arr3 linear_m_per_s{};              ///< file: linear_in_per_s
+  Arr3 linear_start_s{};
+  Arr3 angular_rad_per_s{};           ///< file: angular_deg_per_s
+  Arr3 angular_start_s{};
+  double ramp_s = 0.5;
+  double hold_s = 0;
+
+  // [phantom] a 3-dof PHANToM-like master: xdot_C = scale * stylus displacement, force reflection
+  // F = reflect_scale * F_M on the stylus, held by a hand modelled as a spring-damper at a set point
+  double phantom_scale_per_s = 1.0;
+  double reflect_scale = 0.0;
+  double hand_N_per_m = 300, hand_damping_Ns_per_m = 5, stylus_mass_kg = 0.05;
+
+  // [environment] placed relative to the tool's start pose, in the tool frame
+  Environment6 environment = Environment6::kNone;
+  Arr3 corner_gap_m{};                ///< corner: distance to the faces met moving +X, -Y, -Z
+  double contact_timeconst_s = 0.002;  ///< MuJoCo solref: contact stiffness as a time constant
+  double contact_dampratio = 1.0;
+  double friction = 0.3;
+  std::vector<double> hole_clearance_m;  ///< hole: diametral clearance of each hole of the board
+  int hole_index = 0;                 ///< the hole the peg is flown into
+  double hole_depth_m = 0.03;
+  double approach_gap_m = 0.005;      ///< hole: from the peg tip to the board face along X
+  double misalign_deg = 0;            ///< hole: board turned about the tool's Z axis
+  double offset_m = 0;                ///< hole: hole axis displaced along the tool's Y axis
+
+  double dt_s() const { return 1.0 / control_rate_hz; }
+};
+
+struct Scenario6Load {
+  bool ok = false;
+  std::string error;  ///< one line: "FILE: section.field: reason"
+  Scenario6 scenario;
+};
+
+/// Reads `path`, applies `overrides` ("section.field=value"), validates every field.
+Scenario6Load load_scenario_6dof(const std::string& path, const std::vector<std::string>& overrides);
+
+/// "" if valid, otherwise "section.field: reason".
+std::string validate_scenario_6dof(const Scenario6& s);
+
+/// The names of every field, "section.field", in file order.
+std::vector<std::string> scenario_6dof_fields();
+
+}  // namespace ntrfc::sim

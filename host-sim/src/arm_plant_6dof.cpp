@@ -1,0 +1,396 @@
+#include "ntrfc/sim/arm_plant_6dof.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <mujoco/mujoco.h>
+
+#include "ntrfc/board/one_line.hpp"
+#include "ntrfc/robots.hpp"
+
+namespace ntrfc::sim {
+namespace {
+
+// Link masses (kg): the PUMA 560's published values (Armstrong, Khatib and Burdick 1986, as in
+// Corke's mdl_puma560) for links 2-6, a Merlin-like estimate for the turret (docs/sim-6dof.md).
+constexpr double kLinkMassKg[6] = {10.0, 17.4, 4.8, 0.82, 0.34, 0.09};
+constexpr double kLinkRadiusM[6] = {0.09, 0.07, 0.05, 0.04, 0.03, 0.025};
+
+std::string v3(const Vec3<double>& v) {
+  std::ostringstream os;
+  os.precision(12);
+  os << v.x() << ' ' << v.y() << ' ' << v.z();
+  return os.str();
+}
+
+std::string quat(const Mat3<double>& R) {
+  const Eigen::Quaterniond q(R);
+  std::ostringstream os;
+  os.precision(12);
+  os << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
+  return os.str();
+}
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(12);
+  os << x;
+  return os.str();
+}
+
+Transform<double> tool_in_flange(const Scenario6& s) {
+  return from_xyz_rpy<double>(Vec3<double>(s.tool_xyz_m[0], s.tool_xyz_m[1], s.tool_xyz_m[2]),
+                              Vec3<double>(s.tool_rpy_rad[0], s.tool_rpy_rad[1], s.tool_rpy_rad[2]));
+}
+
+// The holder's L: from the sensor along the flange's X to the foot, across to the peg's base.
+// Its mass is a point-like body at the middle of the L.
+Vec3<double> holder_com_S(const Scenario6& s) {
+  const Transform<double> T = tool_in_flange(s);
+  const Vec3<double> base = T.p - T.R.col(0) * s.peg_length_m;
+  return 0.5 * Vec3<double>(base.x(), 0, 0) + 0.25 * base;
+}
+
+Vec3<double> peg_com_S(const Scenario6& s) {
+  const Transform<double> T = tool_in_flange(s);
+  return T.p - T.R.col(0) * (0.5 * s.peg_length_m);
+}
+
+void box(std::ostringstream& x, const char* name, const Vec3<double>& centre, const Vec3<double>& half,
+         const Scenario6& s) {
+  x << "      <geom name='" << name << "' type='box' pos='" << v3(centre) << "' size='" << v3(half)
+    << "' contype='1' conaffinity='1' rgba='0.55 0.5 0.4 1' friction='" << num(s.friction) << " 0.005 0.0001' solref='"
+    << num(s.contact_timeconst_s) << ' ' << num(s.contact_dampratio) << "'/>\n";
+}
+
+// The environment in the frame of its body (placed at the tool's start pose, see lab_mjcf).
+void environment(std::ostringstream& x, const Scenario6& s) {
+  const double r = 0.5 * s.peg_diameter_m;
+  if (s.environment == Environment6::kCorner) {
+    // The board's face at x = a (normal -X), a ledge below at z = -c (normal +Z) and a side wall
+    // at y = -b (normal +Y): the faces the tip meets moving +X, -Z and -Y. The ledge and the
+    // wall stand 30 mm proud of the board, like a tray's rim.
+    const double a = r + s.corner_gap_m[0], b = r + s.corner_gap_m[1], c = r + s.corner_gap_m[2];
+    const double rim = 0.03, t = 0.02, w = 0.3;
+    box(x, "board", {a + t, 0, 0}, {t, w, w}, s);
+    box(x, "wall_y", {a - rim / 2, -b - t, 0}, {rim / 2, t, w}, s);
+    box(x, "ledge_z", {a - rim / 2, 0, -c - t}, {rim / 2, w, t}, s);
+  } else if (s.environment == Environment6::kHole) {
+    // A planar board (face at x = 0, normal -X) with square holes in a row along Y, each of side
+    // peg diameter + clearance and blind at hole_depth; the chosen hole on the Y axis.
+    const double depth = s.hole_depth_m, t_bottom = 0.02, h = 0.06, pitch = 0.05;
+    const int n = static_cast<int>(s.hole_clearance_m.size());
+    std::vector<double> y(static_cast<size_t>(n)), half(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      y[static_cast<size_t>(i)] = (i - s.hole_index) * pitch;
+      half[static_cast<size_t>(i)] = r + 0.5 * s.hole_clearance_m[static_cast<size_t>(i)];
+    }
+    const double y_lo = y.front() - pitch / 2, y_hi = y.back() + pitch / 2;
+    box(x, "bottom", {depth + t_bottom, 0.5 * (y_lo + y_hi), 0}, {t_bottom, 0.5 * (y_hi - y_lo), h}, s);
+    const double xc = depth / 2, xh = depth / 2;
+    double y_edge = y_lo;
+    for (int i = 0; i < n; ++i) {
+      const double yi = y[static_cast<size_t>(i)], hi = half[static_cast<size_t>(i)];
+      const std::string id = std::to_string(i);
+      box(x, ("strip" + id).c_str(), {xc, 0.5 * (y_edge + yi - hi), 0}, {xh, 0.5 * (yi - hi - y_edge), h}, s);
+      box(x, ("above" + id).c_str(), {xc, yi, 0.5 * (h + hi)}, {xh, hi, 0.5 * (h - hi)}, s);
+      box(x, ("below" + id).c_str(), {xc, yi, -0.5 * (h + hi)}, {xh, hi, 0.5 * (h - hi)}, s);
+      y_edge = yi + hi;
+    }
+    box(x, "strip_end", {xc, 0.5 * (y_edge + y_hi), 0}, {xh, 0.5 * (y_hi - y_edge), h}, s);
+  }
+}
+
+}  // namespace
+
+SerialChainConfig<double, 6> lab_kinematics(const Scenario6& s) {
+  SerialChainConfig<double, 6> c;
+  c.chain = merlin_mr6500<double>();
+  c.T_F_S = Transform<double>();
+  c.T_F_T = tool_in_flange(s);
+  c.mrf = MrfAttachment::kTool;
+  if (s.payload_compensation) {
+    const double m = s.holder_mass_kg + s.peg_mass_kg;
+    c.payload_mass_kg = m;
+    c.payload_com_S = (s.holder_mass_kg * holder_com_S(s) + s.peg_mass_kg * peg_com_S(s)) / m;
+  }
+  c.resolved_rate.sigma_threshold = s.sigma_threshold;
+  c.resolved_rate.lambda_max = s.lambda_max;
+  return c;
+}
+
+std::string lab_mjcf(const Scenario6& s) {
+  const ChainModel<double, 6> chain = merlin_mr6500<double>();
+  std::ostringstream x;
+  x.precision(12);
+  x << "<mujoco model='ntrfc_lab'>\n"
+    << "  <compiler angle='radian' inertiafromgeom='auto'/>\n"
+    << "  <option timestep='" << num(s.physics_step_s) << "' gravity='0 0 -9.80665' integrator='Euler' noslip_iterations='5'/>\n"
+    << "  <default><geom contype='0' conaffinity='0' condim='3'/></default>\n"
+    << "  <worldbody>\n";
+  // The arm: one body per joint, each placed by its joint's origin (the URDF-like form the
+  // firmware uses) and turning about its axis. Its links never collide.
+  int open = 0;
+  for (int i = 0; i < 6; ++i) {
+    const JointModel<double>& j = chain.joints[static_cast<size_t>(i)];
+    const std::string ind(static_cast<size_t>(4 + 2 * i), ' ');
+    x << ind << "<body name='link" << i + 1 << "' pos='" << v3(j.origin.p) << "' quat='" << quat(j.origin.R) << "'>\n";
+    x << ind << "  <joint name='j" << i + 1 << "' type='hinge' axis='" << v3(j.axis) << "' limited='true' range='"
+      << num(j.lower) << ' ' << num(j.upper) << "' armature='" << num(s.armature_kgm2[static_cast<size_t>(i)])
+      << "' damping='" << num(s.joint_damping_Nms[static_cast<size_t>(i)]) << "' frictionloss='"
+      << num(s.joint_friction_Nm[static_cast<size_t>(i)]) << "'/>\n";
+    const Vec3<double> next = i < 5 ? chain.joints[static_cast<size_t>(i + 1)].origin.p : chain.T_last_F.p;
+    if (next.norm() > 1e-6) {
+      x << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(next) << "' size='" << kLinkRadiusM[i] << "' mass='"
+        << kLinkMassKg[i] << "' rgba='0.8 0.45 0.1 1'/>\n";
+    } else {
+      x << ind << "  <geom type='sphere' size='" << kLinkRadiusM[i] << "' mass='" << kLinkMassKg[i]
+        << "' rgba='0.8 0.45 0.1 1'/>\n";
+    }
+    ++open;
+  }
+  // The sensor: the holder's body, rigidly on the flange; MuJoCo's force/torque sensors measure
+  // the holder's interaction with link 6 at its origin site.
+  const std::string ind(16, ' ');
+  const Transform<double> T_F_T = tool_in_flange(s);
+  const Vec3<double> base = T_F_T.p - T_F_T.R.col(0) * s.peg_length_m;
+  const Vec3<double> foot(base.x(), 0, 0);
+  x << ind << "<body name='holder' pos='" << v3(chain.T_last_F.p) << "' quat='" << quat(chain.T_last_F.R) << "'>\n"
+    << ind << "  <site name='ft' size='0.01'/>\n"
+    << ind << "  <inertial pos='" << v3(holder_com_S(s)) << "' mass='" << num(s.holder_mass_kg)
+    << "' diaginertia='1e-4 1e-4 1e-4'/>\n"
+    << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(foot) << "' size='0.012' mass='0' rgba='0.3 0.3 0.3 1'/>\n"
+    << ind << "  <geom type='capsule' fromto='" << v3(foot) << ' ' << v3(base) << "' size='0.012' mass='0' rgba='0.3 0.3 0.3 1'/>\n";
+  // The peg on its spring: a slide joint along the peg's X (the tool frame's X), at rest with
+  // its tip centre on the tool point.
+  x << ind << "  <body name='peg' pos='" << v3(T_F_T.p) << "' quat='" << quat(T_F_T.R) << "'>\n"
+    << ind << "    <joint name='spring' type='slide' axis='1 0 0' limited='true' range='" << num(-s.spring_travel_m)
+    << ' ' << num(s.spring_travel_m) << "' stiffness='" << num(s.spring_N_per_m) << "' damping='"
+    << num(s.spring_damping_Ns_per_m) << "'/>\n"
+    << ind << "    <geom name='peg' type='capsule' fromto='" << num(-s.peg_length_m) << " 0 0 0 0 0' size='"
+    << num(0.5 * s.peg_diameter_m) << "' mass='" << num(s.peg_mass_kg) << "' contype='1' conaffinity='1' friction='"
+    << num(s.friction) << " 0.005 0.0001' solref='" << num(s.contact_timeconst_s) << ' ' << num(s.contact_dampratio)
+    << "' rgba='0.7 0.7 0.75 1'/>\n"
+    << ind << "    <site name='tip' size='0.003'/>\n"
+    << ind << "  </body>\n"
+    << ind << "</body>\n";
+  for (int i = open; i > 0; --i) x << std::string(static_cast<size_t>(2 + 2 * i), ' ') << "</body>\n";
+
+  // The environment, in the tool frame at the start pose (from the firmware's kinematics), turned
+  // and shifted for a misaligned hole.
+  const SerialChainConfig<double, 6> kin = lab_kinematics(s);
+  Q6 q0;
+  for (int i = 0; i < 6; ++i) q0(i) = s.start_q_rad[static_cast<size_t>(i)];
+  Transform<double> T_env = forward_kinematics<double, 6>(kin.chain, q0) * kin.T_F_T;
+  if (s.environment == Environment6::kHole) {
+    const double r = 0.5 * s.peg_diameter_m;
+    Transform<double> place;
+    place.R = axis_angle<double>(Vec3<double>(0, 0, 1), s.misalign_deg * 3.14159265358979323846 / 180.0);
+    place.p = Vec3<double>(r + s.approach_gap_m, s.offset_m, 0);
+    T_env = T_env * place;
+  }
+  x << "    <body name='environment' pos='" << v3(T_env.p) << "' quat='" << quat(T_env.R) << "'>\n";
+  environment(x, s);
+  x << "    </body>\n"
+    << "  </worldbody>\n"
+    << "  <sensor>\n    <force name='ft_force' site='ft'/>\n    <torque name='ft_torque' site='ft'/>\n  </sensor>\n"
+    << "</mujoco>\n";
+  return x.str();
+}
+
+ArmPlant6::ArmPlant6() = default;
+
+ArmPlant6::~ArmPlant6() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+std::string ArmPlant6::load(const Scenario6& s) {
+  s_ = s;
+  const std::string xml = lab_mjcf(s);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "ntrfc_lab.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0) return "MuJoCo: cannot make the model file";
+  const int idx = mj_findFileVFS(vfs.get(), name);
+  std::memcpy(vfs->filedata[idx], xml.data(), xml.size());
+  char err[1000] = "";
+  m_ = mj_loadXML(name, vfs.get(), err, sizeof err);
+  mj_deleteVFS(vfs.get());
+  if (!m_) return board::one_line(std::string("MuJoCo: ") + err);
+  d_ = mj_makeData(m_);
+
+  for (int i = 0; i < 6; ++i) {
+    const int jid = mj_name2id(m_, mjOBJ_JOINT, ("j" + std::to_string(i + 1)).c_str());
+    qadr_[static_cast<size_t>(i)] = m_->jnt_qposadr[jid];
+    dadr_[static_cast<size_t>(i)] = m_->jnt_dofadr[jid];
+    d_->qpos[qadr_[static_cast<size_t>(i)]] = s.start_q_rad[static_cast<size_t>(i)];
+  }
+  spring_qadr_ = m_->jnt_qposadr[mj_name2id(m_, mjOBJ_JOINT, "spring")];
+  force_adr_ = m_->sensor_adr[mj_name2id(m_, mjOBJ_SENSOR, "ft_force")];
+  torque_adr_ = m_->sensor_adr[mj_name2id(m_, mjOBJ_SENSOR, "ft_torque")];
+  peg_body_ = mj_name2id(m_, mjOBJ_BODY, "peg");
+  peg_geom_ = mj_name2id(m_, mjOBJ_GEOM, "peg");
+  tip_site_ = mj_name2id(m_, mjOBJ_SITE, "tip");
+  rng_.seed(s.seed);
+
+  // The peg settles on its spring under its weight before anything runs.
+  const int spring_dof = m_->jnt_dofadr[mj_name2id(m_, mjOBJ_JOINT, "spring")];
+  mj_forward(m_, d_);
+  {
+    const Vec3<double> axis = peg_axis_B();
+    const double g_along = -9.80665 * axis.z() * s.peg_mass_kg;  // weight along the peg's +X
+    d_->qpos[spring_qadr_] = std::clamp(g_along / s.spring_N_per_m, -s.spring_travel_m, s.spring_travel_m);
+    (void)spring_dof;
+  }
+  mj_forward(m_, d_);
+
+  // The amps have been holding the arm: targets at the start pose, the integrators holding
+  // gravity; gains from the bandwidth and each joint's inertia here (its diagonal of M).
+  std::vector<mjtNum> M(static_cast<size_t>(m_->nv * m_->nv));
+  mj_fullM(m_, M.data(), d_->qM);
+  const double w = 2 * 3.14159265358979323846 * s.bandwidth_hz;
+  for (int i = 0; i < 6; ++i) {
+    const int a = dadr_[static_cast<size_t>(i)];
+    const double J = M[static_cast<size_t>(a * m_->nv + a)];
+    amps_.kp(i) = J * w * w;
+    amps_.kd(i) = 2 * s.damping_ratio * J * w;
+    amps_.ki(i) = amps_.kp(i) * w / 10;
+    amps_.integral(i) = amps_.ki(i) > 0 ? d_->qfrc_bias[a] / amps_.ki(i) : 0;
+    amps_.target(i) = amps_.target_prev(i) = s.start_q_rad[static_cast<size_t>(i)];
+  }
+  amps_.t_target_s = 0;
+  if (s.servo_mode == ServoMode::kTorque) {
+    for (int i = 0; i < 6; ++i) effort_(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+  }
+  // Held at rest: the sensor's first reading is the payload, not a free fall.
+  for (int i = 0; i < 6; ++i) d_->qfrc_applied[dadr_[static_cast<size_t>(i)]] = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+  mj_forward(m_, d_);
+  Q6 qs = q();
+  T_B_T0_ = forward_kinematics<double, 6>(merlin_mr6500<double>(), qs) * tool_in_flange(s);
+  return "";
+}
+
+void ArmPlant6::command_position(const Q6& theta_C) {
+  amps_.target_prev = amps_.target;
+  amps_.target = theta_C;
+  amps_.t_target_s = d_->time;
+}
+
+void ArmPlant6::command_effort(const Q6& effort_Nm) { effort_ = effort_Nm; }
+
+void ArmPlant6::amps_torque(double* tau) {
+  const double dt = s_.dt_s();
+  const double frac = std::clamp((d_->time - amps_.t_target_s) / dt, 0.0, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const int a = dadr_[k];
+    double ref = amps_.target_prev(i) + frac * (amps_.target(i) - amps_.target_prev(i));
+    double vref = (amps_.target(i) - amps_.target_prev(i)) / dt;
+    vref = std::clamp(vref, -s_.velocity_limit_rad_s[k], s_.velocity_limit_rad_s[k]);
+    const double pos = d_->qpos[qadr_[k]];
+    const double e = ref - pos;
+    amps_.worst_following_error_rad = std::max(amps_.worst_following_error_rad, std::abs(e));
+    if (!amps_.fault && std::abs(e) > s_.following_error_rad) {
+      // Following error: the drive quick-stops and holds where the joint is.
+      amps_.fault = true;
+      amps_.fault_joint = i;
+    }
+    if (amps_.fault) {
+      ref = amps_.target_prev(i) = amps_.target(i) = pos;
+      vref = 0;
+    }
+    amps_.integral(i) += (ref - pos) * s_.physics_step_s;
+    const double u = amps_.kp(i) * (ref - pos) + amps_.kd(i) * (vref - d_->qvel[a]) + amps_.ki(i) * amps_.integral(i);
+    tau[a] = std::clamp(u, -s_.torque_limit_Nm[k], s_.torque_limit_Nm[k]);
+  }
+}
+
+void ArmPlant6::step() {
+  mju_zero(d_->qfrc_applied, m_->nv);
+  if (amps_enabled_) {
+    if (s_.servo_mode == ServoMode::kCsp) {
+      amps_torque(d_->qfrc_applied);
+    } else {
+      for (int i = 0; i < 6; ++i) {
+        const size_t k = static_cast<size_t>(i);
+        d_->qfrc_applied[dadr_[k]] = std::clamp(effort_(i), -s_.torque_limit_Nm[k], s_.torque_limit_Nm[k]);
+      }
+    }
+  }
+  mj_step(m_, d_);
+}
+
+double ArmPlant6::t_s() const { return d_->time; }
+
+Q6 ArmPlant6::q() const {
+  Q6 out;
+  for (int i = 0; i < 6; ++i) out(i) = d_->qpos[qadr_[static_cast<size_t>(i)]];
+  return out;
+}
+
+Q6 ArmPlant6::qdot() const {
+  Q6 out;
+  for (int i = 0; i < 6; ++i) out(i) = d_->qvel[dadr_[static_cast<size_t>(i)]];
+  return out;
+}
+
+Q6 ArmPlant6::gravity_Nm() const {
+  Q6 out;
+  for (int i = 0; i < 6; ++i) out(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+  return out;
+}
+
+Wrench6 ArmPlant6::wrench_S_true() const {
+  // MuJoCo's force/torque sensor gives the force the parent (link 6) exerts on the holder's
+  // subtree, in the site frame; the wrench on the arm is its reaction.
+  Wrench6 w;
+  for (int i = 0; i < 3; ++i) {
+    w(i) = -d_->sensordata[force_adr_ + i];
+    w(3 + i) = -d_->sensordata[torque_adr_ + i];
+  }
+  return w;
+}
+
+Wrench6 ArmPlant6::wrench_S_measured() {
+  Wrench6 w = wrench_S_true();
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    const bool force = i < 3;
+    const size_t k = static_cast<size_t>(i % 3);
+    w(i) += (force ? s_.bias_N[k] : s_.bias_Nm[k]) + (force ? s_.noise_N : s_.noise_Nm) * n(rng_);
+    const double cpu = force ? s_.counts_per_N : s_.counts_per_Nm;
+    if (cpu > 0) w(i) = std::round(w(i) * cpu) / cpu;
+  }
+  return w;
+}
+
+Vec3<double> ArmPlant6::peg_tip_B() const {
+  const int site = tip_site_;
+  return Vec3<double>(d_->site_xpos[3 * site], d_->site_xpos[3 * site + 1], d_->site_xpos[3 * site + 2]);
+}
+
+Vec3<double> ArmPlant6::peg_axis_B() const {
+  const mjtNum* R = d_->xmat + 9 * peg_body_;  // row-major
+  return Vec3<double>(R[0], R[3], R[6]);
+}
+
+double ArmPlant6::spring_deflection_m() const { return d_->qpos[spring_qadr_]; }
+
+double ArmPlant6::contact_normal_N() const {
+  double worst = 0;
+  for (int c = 0; c < d_->ncon; ++c) {
+    mjtNum f[6];
+    mj_contactForce(m_, d_, c, f);
+    worst = std::max(worst, std::abs(f[0]));
+  }
+  return worst;
+}
+
+int ArmPlant6::contacts() const { return d_->ncon; }
+
+}  // namespace ntrfc::sim

@@ -1,0 +1,174 @@
+// ntrfc-6dof: the paper's section-4 laboratory (Merlin arm, wrist F/T sensor, peg on a spring,
+// taskboard) on MuJoCo, the firmware's control tick unchanged behind the HAL.
+//
+//   ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]
+//
+// --csv writes one row per control tick (the columns of tools/plot_6dof.py); --mjcf writes the
+// generated MuJoCo model. Exit status: 0 done, 2 bad input (one line on stderr naming the file,
+// the field and the reason; nothing written), 1 an output could not be written, 3 the run
+// failed (NaN, amplifier fault: the summary says which).
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ntrfc/sim/arm_plant_6dof.hpp"
+#include "ntrfc/sim/report_io.hpp"
+#include "ntrfc/sim/run_6dof.hpp"
+#include "ntrfc/sim/scenario_6dof.hpp"
+
+using namespace ntrfc::sim;
+
+namespace {
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitIo = 1;
+constexpr int kExitRunFailed = 3;
+
+int usage() {
+  std::fprintf(stderr, "usage: ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]\n");
+  return kExitBadInput;
+}
+
+std::string arr(const Arr3& a, double scale = 1) {
+  std::ostringstream os;
+  os << '[' << json_number(a[0] * scale) << ", " << json_number(a[1] * scale) << ", " << json_number(a[2] * scale) << ']';
+  return os.str();
+}
+
+const char* env_name(Environment6 e) {
+  switch (e) {
+    case Environment6::kNone: return "none";
+    case Environment6::kCorner: return "corner";
+    case Environment6::kHole: return "hole";
+  }
+  return "?";
+}
+
+std::string summary_json(const Scenario6& s, const Summary6& r) {
+  std::ostringstream os;
+  os << "{\"scenario\": \"" << s.source << "\", \"environment\": \"" << env_name(s.environment)
+     << "\", \"scalar\": \"" << to_string(s.scalar) << "\", \"servo\": \""
+     << (s.servo_mode == ServoMode::kCsp ? "csp" : "torque") << "\", \"master\": \""
+     << (s.master == MasterKind::kScripted ? "scripted" : "phantom") << "\", \"ok\": " << (r.ok ? "true" : "false")
+     << ", \"ticks\": " << r.ticks << ", \"F_ss_N\": " << arr(r.F_ss_N) << ", \"F_theory_N\": " << arr(r.F_theory_N)
+     << ", \"F_ss_lbf\": " << arr(r.F_ss_N, 1 / kNewtonPerLbf) << ", \"F_theory_lbf\": " << arr(r.F_theory_N, 1 / kNewtonPerLbf)
+     << ", \"F_err_pct\": " << arr(r.F_err_pct) << ", \"M_ss_Nm\": " << arr(r.M_ss_Nm)
+     << ", \"x_final_m\": " << arr(r.x_final_m) << ", \"max_force_N\": " << json_number(r.max_force_N)
+     << ", \"max_moment_Nm\": " << json_number(r.max_moment_Nm) << ", \"max_contact_N\": " << json_number(r.max_contact_N)
+     << ", \"spring_final_m\": " << json_number(r.spring_final_m);
+  if (s.environment == Environment6::kHole) {
+    os << ", \"depth_final_m\": " << json_number(r.depth_final_m) << ", \"depth_max_m\": " << json_number(r.depth_max_m)
+       << ", \"hole_depth_m\": " << json_number(s.hole_depth_m) << ", \"inserted\": " << (r.inserted ? "true" : "false");
+  }
+  if (s.master == MasterKind::kPhantom)
+    os << ", \"phantom_theory_N\": " << arr(r.phantom_theory_N) << ", \"hand_final_N\": " << arr(r.hand_final_N);
+  os << ", \"reflection_err_N\": " << json_number(r.reflection_err_N)
+     << ", \"max_joint_rate_rad_s\": " << json_number(r.max_joint_rate_rad_s)
+     << ", \"max_rate_step_rad_s\": " << json_number(r.max_rate_step_rad_s) << ", \"min_sigma\": " << json_number(r.min_sigma)
+     << ", \"min_q5_abs_deg\": " << json_number(r.min_q5_abs_rad * 180 / 3.14159265358979323846)
+     << ", \"any_nan\": " << (r.any_nan ? "true" : "false") << ", \"held_ticks\": " << r.held_ticks
+     << ", \"amp_fault\": " << (r.amp_fault ? "true" : "false") << ", \"amp_fault_joint\": " << r.amp_fault_joint
+     << ", \"worst_following_error_deg\": " << json_number(r.worst_following_error_rad * 180 / 3.14159265358979323846)
+     << ", \"wall_s\": " << json_number(r.wall_s) << ", \"real_time_factor\": " << json_number(r.real_time_factor) << "}";
+  return os.str();
+}
+
+std::string summary_text(const Scenario6& s, const Summary6& r) {
+  std::ostringstream os;
+  char b[256];
+  os << s.source << ": " << r.ticks << " ticks, " << (r.ok ? "ok" : "FAILED")
+     << (r.amp_fault ? " (amplifier following-error fault)" : "") << (r.any_nan ? " (NaN)" : "") << "\n";
+  os << "  axis   F_ss (lbf)   theory (lbf)   error\n";
+  const char* ax = "XYZ";
+  for (int i = 0; i < 3; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    std::snprintf(b, sizeof b, "  %c     %9.3f     %9.3f     %+6.2f%%\n", ax[i], r.F_ss_N[k] / kNewtonPerLbf,
+                  r.F_theory_N[k] / kNewtonPerLbf, r.F_err_pct[k]);
+    os << b;
+  }
+  if (s.environment == Environment6::kHole) {
+    std::snprintf(b, sizeof b, "  insertion depth %.2f mm of %.2f mm (%s), peak |f| %.1f N, peak |m| %.2f N m\n",
+                  1e3 * r.depth_final_m, 1e3 * s.hole_depth_m, r.inserted ? "inserted" : "not inserted", r.max_force_N,
+                  r.max_moment_Nm);
+    os << b;
+  }
+  std::snprintf(b, sizeof b, "  max joint rate %.3f rad/s, largest tick-to-tick rate change %.4f rad/s, min sigma %.4f\n",
+                r.max_joint_rate_rad_s, r.max_rate_step_rad_s, r.min_sigma);
+  os << b;
+  std::snprintf(b, sizeof b, "  %.2f s simulated in %.2f s wall: %.1fx real time\n", r.ticks * s.dt_s(), r.wall_s,
+                r.real_time_factor);
+  os << b;
+  return os.str();
+}
+
+std::string trace_csv(const Trace6& t) {
+  std::ostringstream os;
+  os.precision(9);
+  os << "t_s,vx,vy,vz,wx,wy,wz,fx,fy,fz,mx,my,mz,dx,dy,dz,rx,ry,rz,sigma_min,depth_m,refl_x,refl_y,refl_z";
+  for (int i = 1; i <= 6; ++i) os << ",theta_C" << i;
+  for (int i = 1; i <= 6; ++i) os << ",theta_A" << i;
+  os << "\n";
+  for (size_t k = 0; k < t.t_s.size(); ++k) {
+    os << t.t_s[k];
+    for (double v : t.xdot_C[k]) os << ',' << v;
+    for (double v : t.F_M[k]) os << ',' << v;
+    for (double v : t.x_T0[k]) os << ',' << v;
+    os << ',' << t.sigma_min[k] << ',' << t.depth_m[k];
+    for (double v : t.reflection_N[k]) os << ',' << v;
+    for (double v : t.theta_C[k]) os << ',' << v;
+    for (double v : t.theta_A[k]) os << ',' << v;
+    os << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3 || std::string(argv[1]) != "run") return usage();
+  const std::string scenario = argv[2];
+  std::string csv, mjcf;
+  bool json = false;
+  std::vector<std::string> overrides;
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--json") json = true;
+    else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
+    else if (a == "--mjcf" && i + 1 < argc) mjcf = argv[++i];
+    else if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) overrides.push_back(a.substr(2));
+    else {
+      std::fprintf(stderr, "ntrfc-6dof: %s: unknown argument\n", a.c_str());
+      return usage();
+    }
+  }
+  const Scenario6Load load = load_scenario_6dof(scenario, overrides);
+  if (!load.ok) {
+    std::fprintf(stderr, "%s\n", load.error.c_str());
+    return kExitBadInput;
+  }
+  const Scenario6& s = load.scenario;
+  if (!mjcf.empty()) {
+    const std::string why = write_file_atomic(mjcf, lab_mjcf(s));
+    if (!why.empty()) {
+      std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
+      return kExitIo;
+    }
+  }
+  Trace6 trace;
+  const Summary6 r = run_6dof(s, csv.empty() ? nullptr : &trace);
+  if (!csv.empty()) {
+    const std::string why = write_file_atomic(csv, trace_csv(trace));
+    if (!why.empty()) {
+      std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
+      return kExitIo;
+    }
+  }
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "%s: %s\n", s.source.c_str(), r.error.c_str());
+    return kExitRunFailed;
+  }
+  std::printf("%s\n", json ? summary_json(s, r).c_str() : summary_text(s, r).c_str());
+  return r.ticks == 0 || r.any_nan ? kExitRunFailed : 0;
+}

@@ -1,0 +1,222 @@
+// The 6-dof laboratory on MuJoCo: the generated model against the firmware's kinematics, the
+// sensor against the payload model, and the paper's section-4 runs (issue 4).
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "ntrfc/serial_chain_kinematics.hpp"
+#include "ntrfc/sim/arm_plant_6dof.hpp"
+#include "ntrfc/sim/run_6dof.hpp"
+#include "ntrfc/sim/scenario_6dof.hpp"
+
+using namespace ntrfc;
+using namespace ntrfc::sim;
+
+namespace {
+
+std::string scenario_path(const char* name) { return std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/" + name; }
+
+Scenario6 load(const char* name, const std::vector<std::string>& overrides = {}) {
+  const Scenario6Load l = load_scenario_6dof(scenario_path(name), overrides);
+  EXPECT_TRUE(l.ok) << l.error;
+  return l.scenario;
+}
+
+}  // namespace
+
+// One source: the simulated arm's tool point and the firmware's forward kinematics agree at
+// random poses (the spring at rest).
+TEST(Sim6Model, MujocoToolPointMatchesFirmwareKinematics) {
+  Scenario6 s = load("6dof_corner.toml", {"environment.kind=\"none\""});
+  const SerialChainConfig<double, 6> kin = lab_kinematics(s);
+  std::srand(7);
+  for (int trial = 0; trial < 20; ++trial) {
+    for (int i = 0; i < 6; ++i) {
+      const auto& j = kin.chain.joints[static_cast<size_t>(i)];
+      const double u = std::rand() / static_cast<double>(RAND_MAX);
+      s.start_q_rad[static_cast<size_t>(i)] = j.lower + u * (j.upper - j.lower);
+    }
+    ArmPlant6 plant;
+    ASSERT_EQ(plant.load(s), "");
+    mjData_* d = plant.data();
+    d->qpos[6] = 0;  // spring at rest
+    mj_forward(plant.model(), d);
+    Q6 q = plant.q();
+    const Transform<double> T = forward_kinematics<double, 6>(kin.chain, q) * kin.T_F_T;
+    EXPECT_LT((plant.peg_tip_B() - T.p).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((plant.peg_axis_B() - T.R.col(0)).norm(), 1e-9) << "trial " << trial;
+  }
+}
+
+// The sensor reads the wrench on the arm: at rest, in free space, it is the payload's weight,
+// which the controller's payload model removes at any orientation of the wrist.
+TEST(Sim6Model, SensorAtRestIsThePayloadTheControllerCompensates) {
+  Scenario6 s = load("6dof_corner.toml", {"environment.kind=\"none\""});
+  for (double q46 : {-1.0, 0.0, 0.7, 1.4}) {
+    s.start_q_rad[3] = q46;
+    s.start_q_rad[5] = -q46;
+    ArmPlant6 plant;
+    ASSERT_EQ(plant.load(s), "");
+    for (int i = 0; i < 400; ++i) plant.step();  // 0.2 s held by the amps
+    const Wrench6 w = plant.wrench_S_true();
+    SerialChainKinematics<double, 6> k(lab_kinematics(s));
+    k.update(plant.q());
+    const Wrench6 left = k.compensate_payload(w, Wrench6::Zero());
+    const double weight = (s.holder_mass_kg + s.peg_mass_kg) * 9.80665;
+    EXPECT_NEAR(w.head<3>().norm(), weight, 0.02 * weight) << "q4 = " << q46;
+    EXPECT_LT(left.head<3>().norm(), 0.02 * weight) << "q4 = " << q46 << ": " << left.transpose();
+    EXPECT_LT(left.tail<3>().norm(), 0.005) << "q4 = " << q46 << ": " << left.transpose();
+  }
+}
+
+namespace {
+
+void expect_steady_forces(const Summary6& r, double tol_pct, const char* what) {
+  ASSERT_TRUE(r.ok) << what << ": " << r.error << (r.amp_fault ? " amplifier fault" : "") << (r.any_nan ? " NaN" : "");
+  for (int i = 0; i < 3; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    if (r.F_theory_N[k] == 0) continue;
+    EXPECT_NEAR(r.F_ss_N[k], r.F_theory_N[k], tol_pct / 100 * std::abs(r.F_theory_N[k]))
+        << what << " axis " << "XYZ"[i] << ": " << r.F_err_pct[k] << " %";
+  }
+}
+
+}  // namespace
+
+// Figs. 11a-c: the corner, {0.1, -0.2, -0.15} in/s against K_F = -0.0083 in/(lbf s) on each
+// axis: the paper's {-12, 24, 18} lbf, within 3% of v_C/K_F on every contacted axis.
+TEST(Sim6Paper, CornerSteadyForcesAreRateOverKF) {
+  const Scenario6 s = load("6dof_corner.toml");
+  const Summary6 r = run_6dof(s);
+  expect_steady_forces(r, 3.0, "corner");
+  const double paper_lbf[3] = {-12, 24, 18};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r.F_ss_N[static_cast<size_t>(i)] / kNewtonPerLbf, paper_lbf[i], 0.03 * std::abs(paper_lbf[i]));
+  }
+  EXPECT_EQ(r.held_ticks, 0);
+  EXPECT_GT(r.max_contact_N, 10.0) << "the corner was never touched";
+  // The X face sits behind the physical spring: it is compressed by about F_x / k.
+  EXPECT_NEAR(-r.spring_final_m, -r.F_ss_N[0] / s.spring_N_per_m, 0.2 * std::abs(r.F_ss_N[0]) / s.spring_N_per_m);
+}
+
+// Figs. 12a-c: Z alone at -0.14 in/s: 16.9 lbf, and nothing on the axes not in contact.
+TEST(Sim6Paper, ZOnlySteadyForce) {
+  const Summary6 r = run_6dof(load("6dof_z.toml"));
+  expect_steady_forces(r, 3.0, "z only");
+  EXPECT_NEAR(r.F_ss_N[2] / kNewtonPerLbf, 16.9, 0.03 * 16.9);
+  EXPECT_LT(std::abs(r.F_ss_N[0]), 1.0);
+  EXPECT_LT(std::abs(r.F_ss_N[1]), 1.0);
+}
+
+// The same corner with the float instantiation of the core, and with the firmware's PD closing
+// the joint loops through torque commands instead of position-mode amplifiers (a softer servo:
+// it settles later, so the run is longer).
+TEST(Sim6Paper, CornerInFloatAndInTorqueMode) {
+  expect_steady_forces(run_6dof(load("6dof_corner.toml", {"run.scalar=\"float\""})), 3.0, "float");
+  expect_steady_forces(run_6dof(load("6dof_corner.toml", {"servo.mode=\"torque\"", "run.duration=30"})), 3.0, "torque mode");
+}
+
+// Force reflection: every tick the master's output is reflect_scale F_M; at the end the hand
+// holds the stylus against it, and the steady force is the one the hand's spring predicts.
+TEST(Sim6Paper, PhantomForceReflection) {
+  const Scenario6 s = load("6dof_phantom.toml");
+  Trace6 t;
+  const Summary6 r = run_6dof(s, &t);
+  expect_steady_forces(r, 3.0, "phantom");
+  ASSERT_FALSE(t.F_M.empty());
+  double worst = 0;
+  for (size_t k = 0; k < t.F_M.size(); ++k) {
+    for (size_t i = 0; i < 3; ++i) worst = std::max(worst, std::abs(t.reflection_N[k][i] - s.reflect_scale * t.F_M[k][i]));
+  }
+  EXPECT_LT(worst, 1e-9);
+  for (int i = 0; i < 3; ++i) {
+    const size_t k = static_cast<size_t>(i);
+    const double felt = -s.reflect_scale * r.F_ss_N[k];
+    EXPECT_NEAR(r.hand_final_N[k], felt, 0.05 * std::abs(felt) + 0.05) << "axis " << "XYZ"[i];
+  }
+}
+
+// Peg in hole, board turned -2 degrees and the hole 1 mm off: with FMA the insertion reaches
+// the bottom with a contact force near the operator's v_C/K_F; with FMA off it binds short of it
+// with several times the wrench.
+TEST(Sim6Paper, PegInHoleInsertsWithFmaAndBindsWithout) {
+  const Summary6 with = run_6dof(load("6dof_peg_hole.toml"));
+  const Summary6 without = run_6dof(load("6dof_peg_hole.toml", {"ntrfc.K_F_lin_in_per_lbf_s=[0,0,0]", "ntrfc.K_F_ang_rad_per_Nms=[0,0,0]"}));
+  ASSERT_TRUE(with.ok) << with.error;
+  ASSERT_FALSE(without.any_nan);
+  const Scenario6 s = load("6dof_peg_hole.toml");
+  EXPECT_TRUE(with.inserted) << "depth " << with.depth_final_m;
+  EXPECT_FALSE(without.inserted) << "depth " << without.depth_final_m;
+  EXPECT_LT(without.depth_max_m, s.hole_depth_m - 0.003);
+  EXPECT_GT(without.max_force_N, 3 * with.max_force_N);
+  // With FMA the peak is the bottoming force the operator commands, not a jam.
+  EXPECT_LT(with.max_force_N, 1.2 * std::abs(with.F_theory_N[0]));
+  std::printf("peg-in-hole: FMA depth %.2f mm, peak |f| %.1f N |m| %.2f N m; no FMA depth %.2f mm, peak |f| %.1f N |m| %.2f N m\n",
+              1e3 * with.depth_final_m, with.max_force_N, with.max_moment_Nm, 1e3 * without.depth_final_m,
+              without.max_force_N, without.max_moment_Nm);
+}
+
+// Through the wrist singularity: q5 passes 0 and goes on, the joint rates stay bounded and change
+// smoothly from tick to tick, nothing is held and nothing is NaN.
+TEST(Sim6Paper, FreeFlightThroughWristSingularity) {
+  const Summary6 r = run_6dof(load("6dof_singularity.toml"));
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_FALSE(r.any_nan);
+  EXPECT_EQ(r.held_ticks, 0);
+  EXPECT_LT(r.min_q5_abs_rad, 0.5 * 3.14159265358979 / 180);
+  EXPECT_LT(r.q_final_rad[4], -20 * 3.14159265358979 / 180) << "the wrist stopped at the singularity";
+  EXPECT_LT(r.min_sigma, 0.01) << "the path did not come near the singularity";
+  EXPECT_LT(r.max_joint_rate_rad_s, 1.0);
+  EXPECT_LT(r.max_rate_step_rad_s, 0.01);
+}
+
+// Same seed, same run; another seed, another noise.
+TEST(Sim6Model, RunsAreReproducible) {
+  const Summary6 a = run_6dof(load("6dof_z.toml", {"run.duration=3"}));
+  const Summary6 b = run_6dof(load("6dof_z.toml", {"run.duration=3"}));
+  const Summary6 c = run_6dof(load("6dof_z.toml", {"run.duration=3", "run.seed=2"}));
+  EXPECT_EQ(a.F_ss_N, b.F_ss_N);
+  EXPECT_NE(a.F_ss_N, c.F_ss_N);
+}
+
+// Bad input: one line naming the file (or flag), the field and the reason.
+TEST(Sim6Scenario, BadInputsGetOneLine) {
+  struct Case {
+    std::vector<std::string> overrides;
+    const char* expect;
+  } cases[] = {
+      {{"ntrfc.K_F_lin_in_per_lbf_s=[-0.0083, 0.001, -0.0083]"}, "ntrfc.K_F_lin_in_per_lbf_s: element 1 must be <= 0"},
+      {{"ntrfc.K_F_lin_in_per_lbf_s=[-0.0083, -0.0083]"}, "ntrfc.K_F_lin_in_per_lbf_s: must be an array of 3 numbers"},
+      {{"run.physics_step=0.003"}, "run.physics_step: must not exceed the control period"},
+      {{"run.physics_step=0.0003"}, "run.physics_step: must divide the control period"},
+      {{"servo.mode=\"velocity\""}, "servo.mode: must be \"csp\" or \"torque\""},
+      {{"arm.start_q_deg=[0, 10, -10, 0, 120, 0]"}, "arm.start_q_deg: joint 5 at 120 deg is outside its range"},
+      {{"environment.kind=\"hole\"", "environment.hole_clearance_m=[0.0002]", "environment.hole_index=3"}, "environment.hole_index: 3 is past the last hole"},
+      {{"environment.hole_clearance_m=[0.0002, -0.001]"}, "environment.hole_clearance_m: element 1 must be > 0"},
+      {{"tool.peg_diameter_m=0.2"}, "tool.peg_length_m: must exceed tool.peg_diameter_m"},
+      {{"operator.master=\"phantom\"", "operator.angular_deg_per_s=[0, 0, 5]"}, "operator.angular_deg_per_s: the phantom master has three encoders"},
+      {{"ft.tare=1"}, "ft.tare: must be true or false"},
+      {{"run.seed=-4"}, "run.seed: must be in 0..2147483647"},
+      {{"tool.colour=3"}, "tool.colour: unknown field"},
+      {{"servo.bandwidth_hz=200"}, "servo.bandwidth_hz: too high for run.physics_step"},
+  };
+  for (const Case& c : cases) {
+    const Scenario6Load l = load_scenario_6dof(scenario_path("6dof_corner.toml"), c.overrides);
+    EXPECT_FALSE(l.ok) << c.expect;
+    EXPECT_NE(l.error.find(c.expect), std::string::npos) << "got: " << l.error;
+    EXPECT_EQ(l.error.find('\n'), std::string::npos) << l.error;
+  }
+  const Scenario6Load missing = load_scenario_6dof(scenario_path("no_such.toml"), {});
+  EXPECT_FALSE(missing.ok);
+  EXPECT_NE(missing.error.find("no_such.toml"), std::string::npos) << missing.error;
+}
+
+// Every scenario shipped in host-sim/scenarios loads.
+TEST(Sim6Scenario, ShippedScenariosLoad) {
+  for (const char* n : {"6dof_corner.toml", "6dof_z.toml", "6dof_phantom.toml", "6dof_peg_hole.toml", "6dof_singularity.toml"}) {
+    const Scenario6Load l = load_scenario_6dof(scenario_path(n), {});
+    EXPECT_TRUE(l.ok) << n << ": " << l.error;
+  }
+}
