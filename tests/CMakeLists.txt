@@ -74,6 +74,9 @@ if(NTRFC_HOST_TOOLS)
   add_test(NAME cli_bad_input
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
                    ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
+  add_test(NAME cli_bad_input_6dof
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input_6dof.sh $<TARGET_FILE:ntrfc-6dof>
+                   ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
 
   # A capture of a CANopen bring-up, decoded by tshark as CANopen.
   add_executable(write_bringup_capture hal/write_bringup_capture.cpp)

@@ -2,6 +2,7 @@
 // taskboard) on MuJoCo, the firmware's control tick unchanged behind the HAL.
 //
 //   ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]
+//   ntrfc-6dof paper --scenarios DIR --out DIR    the paper's section 4: every run, a table, CSVs
 //
 // --csv writes one row per control tick (the columns of tools/plot_6dof.py); --mjcf writes the
 // generated MuJoCo model. Exit status: 0 done, 2 bad input (one line on stderr naming the file,
@@ -27,7 +28,9 @@ constexpr int kExitIo = 1;
 constexpr int kExitRunFailed = 3;
 
 int usage() {
-  std::fprintf(stderr, "usage: ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]\n");
+  std::fprintf(stderr,
+               "usage: ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]\n"
+               "       ntrfc-6dof paper --scenarios DIR --out DIR\n");
   return kExitBadInput;
 }
 
@@ -54,7 +57,7 @@ std::string summary_json(const Scenario6& s, const Summary6& r) {
      << (s.master == MasterKind::kScripted ? "scripted" : "phantom") << "\", \"ok\": " << (r.ok ? "true" : "false")
      << ", \"ticks\": " << r.ticks << ", \"F_ss_N\": " << arr(r.F_ss_N) << ", \"F_theory_N\": " << arr(r.F_theory_N)
      << ", \"F_ss_lbf\": " << arr(r.F_ss_N, 1 / kNewtonPerLbf) << ", \"F_theory_lbf\": " << arr(r.F_theory_N, 1 / kNewtonPerLbf)
-     << ", \"F_err_pct\": " << arr(r.F_err_pct) << ", \"M_ss_Nm\": " << arr(r.M_ss_Nm)
+     << ", \"F_err_pct\": " << arr(r.F_err_pct) << ", \"F_pp_N\": " << arr(r.F_pp_N) << ", \"M_ss_Nm\": " << arr(r.M_ss_Nm)
      << ", \"x_final_m\": " << arr(r.x_final_m) << ", \"max_force_N\": " << json_number(r.max_force_N)
      << ", \"max_moment_Nm\": " << json_number(r.max_moment_Nm) << ", \"max_contact_N\": " << json_number(r.max_contact_N)
      << ", \"spring_final_m\": " << json_number(r.spring_final_m);
@@ -63,7 +66,7 @@ std::string summary_json(const Scenario6& s, const Summary6& r) {
        << ", \"hole_depth_m\": " << json_number(s.hole_depth_m) << ", \"inserted\": " << (r.inserted ? "true" : "false");
   }
   if (s.master == MasterKind::kPhantom)
-    os << ", \"phantom_theory_N\": " << arr(r.phantom_theory_N) << ", \"hand_final_N\": " << arr(r.hand_final_N);
+    os << ", \"phantom_theory_N\": " << arr(r.phantom_theory_N) << ", \"hand_mean_N\": " << arr(r.hand_mean_N);
   os << ", \"reflection_err_N\": " << json_number(r.reflection_err_N)
      << ", \"max_joint_rate_rad_s\": " << json_number(r.max_joint_rate_rad_s)
      << ", \"max_rate_step_rad_s\": " << json_number(r.max_rate_step_rad_s) << ", \"min_sigma\": " << json_number(r.min_sigma)
@@ -80,12 +83,12 @@ std::string summary_text(const Scenario6& s, const Summary6& r) {
   char b[256];
   os << s.source << ": " << r.ticks << " ticks, " << (r.ok ? "ok" : "FAILED")
      << (r.amp_fault ? " (amplifier following-error fault)" : "") << (r.any_nan ? " (NaN)" : "") << "\n";
-  os << "  axis   F_ss (lbf)   theory (lbf)   error\n";
+  os << "  axis   F_ss (lbf)   theory (lbf)   error    peak-to-peak (lbf)\n";
   const char* ax = "XYZ";
   for (int i = 0; i < 3; ++i) {
     const size_t k = static_cast<size_t>(i);
-    std::snprintf(b, sizeof b, "  %c     %9.3f     %9.3f     %+6.2f%%\n", ax[i], r.F_ss_N[k] / kNewtonPerLbf,
-                  r.F_theory_N[k] / kNewtonPerLbf, r.F_err_pct[k]);
+    std::snprintf(b, sizeof b, "  %c     %9.3f     %9.3f     %+6.2f%%   %6.2f\n", ax[i], r.F_ss_N[k] / kNewtonPerLbf,
+                  r.F_theory_N[k] / kNewtonPerLbf, r.F_err_pct[k], r.F_pp_N[k] / kNewtonPerLbf);
     os << b;
   }
   if (s.environment == Environment6::kHole) {
@@ -124,9 +127,73 @@ std::string trace_csv(const Trace6& t) {
   return os.str();
 }
 
+// The paper's section 4: each run with its CSV in `out`, one table on stdout.
+int paper(const std::string& dir, const std::string& out) {
+  struct Run {
+    const char* file;
+    const char* csv;
+    std::vector<std::string> overrides;
+    const char* what;
+  };
+  const Run runs[] = {
+      {"6dof_corner.toml", "6dof_corner", {}, "Figs. 11a-c: corner, v_C = {0.1, -0.2, -0.15} in/s"},
+      {"6dof_z.toml", "6dof_z", {}, "Figs. 12a-c: z only, -0.14 in/s"},
+      {"6dof_phantom.toml", "6dof_phantom", {}, "corner with the PHANToM-like master, force reflection on"},
+      {"6dof_peg_hole.toml", "6dof_peg_hole", {}, "peg in hole, -2 deg and 1 mm off, FMA on"},
+      {"6dof_peg_hole.toml", "6dof_peg_hole_nofma",
+       {"ntrfc.K_F_lin_in_per_lbf_s=[0,0,0]", "ntrfc.K_F_ang_rad_per_Nms=[0,0,0]"}, "the same, FMA off"},
+      {"6dof_singularity.toml", "6dof_singularity", {}, "free flight through the wrist singularity"},
+  };
+  const double paper_lbf[2][3] = {{-12, 24, 18}, {0, 0, 16.9}};
+  std::printf("%-58s %-5s %9s %11s %11s %8s %7s\n", "run", "axis", "paper", "v_C/K_F", "measured", "error", "RT x");
+  int status = 0;
+  for (size_t i = 0; i < sizeof runs / sizeof runs[0]; ++i) {
+    const Run& r = runs[i];
+    const Scenario6Load l = load_scenario_6dof(dir + "/" + r.file, r.overrides);
+    if (!l.ok) {
+      std::fprintf(stderr, "%s\n", l.error.c_str());
+      return kExitBadInput;
+    }
+    Trace6 t;
+    const Summary6 m = run_6dof(l.scenario, &t);
+    if (!m.error.empty()) {
+      std::fprintf(stderr, "%s: %s\n", l.scenario.source.c_str(), m.error.c_str());
+      return kExitRunFailed;
+    }
+    const std::string why = write_file_atomic(out + "/" + r.csv + ".csv", trace_csv(t));
+    if (!why.empty()) {
+      std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
+      return kExitIo;
+    }
+    if (!m.ok) status = kExitRunFailed;
+    if (l.scenario.environment == Environment6::kCorner) {
+      for (int a = 0; a < 3; ++a) {
+        const size_t k = static_cast<size_t>(a);
+        if (m.F_theory_N[k] == 0) continue;
+        char paper_col[32] = "-";
+        if (i < 2) std::snprintf(paper_col, sizeof paper_col, "%.1f lbf", paper_lbf[i][a]);
+        std::printf("%-58s %-5c %9s %7.3f lbf %7.3f lbf %+7.2f%% %7.0f\n", a == 0 || (i == 1) ? r.what : "", "XYZ"[a], paper_col,
+                    m.F_theory_N[k] / kNewtonPerLbf, m.F_ss_N[k] / kNewtonPerLbf, m.F_err_pct[k], m.real_time_factor);
+      }
+    } else if (l.scenario.environment == Environment6::kHole) {
+      std::printf("%-58s depth %.2f of %.2f mm (%s), peak |f| %.1f N, |m| %.2f N m %7.0f\n", r.what, 1e3 * m.depth_final_m,
+                  1e3 * l.scenario.hole_depth_m, m.inserted ? "inserted" : "binds", m.max_force_N, m.max_moment_Nm,
+                  m.real_time_factor);
+    } else {
+      std::printf("%-58s min |q5| %.3f deg, final q5 %.1f deg, max rate %.3f rad/s, max step %.4f rad/s %7.0f\n", r.what,
+                  m.min_q5_abs_rad * 57.29577951, m.q_final_rad[4] * 57.29577951, m.max_joint_rate_rad_s,
+                  m.max_rate_step_rad_s, m.real_time_factor);
+    }
+  }
+  return status;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 6 && std::string(argv[1]) == "paper" && std::string(argv[2]) == "--scenarios" &&
+      std::string(argv[4]) == "--out")
+    return paper(argv[3], argv[5]);
   if (argc < 3 || std::string(argv[1]) != "run") return usage();
   const std::string scenario = argv[2];
   std::string csv, mjcf;

@@ -102,9 +102,12 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
   const Vec3<double> tip0 = plant.peg_tip_B(), axis0 = plant.peg_axis_B();
   const Transform<double> T_env = body_pose(plant.model(), plant.data(), "environment");
   const double r = 0.5 * s.peg_diameter_m;
-  const int i_tail = std::max(0, n - static_cast<int>(s.control_rate_hz));  // the last second
+  // Steady state: the mean over the last 4 s (a contact in stick-slip wiggles about its mean).
+  const int i_tail = std::max(n / 2, n - static_cast<int>(4 * s.control_rate_hz));
 
   Vec<double, 6> F_tail = Vec<double, 6>::Zero();
+  Vec3<double> hand_tail = Vec3<double>::Zero();
+  Vec<double, 6> F_lo = Vec<double, 6>::Constant(1e300), F_hi = Vec<double, 6>::Constant(-1e300);
   Vec<double, 6> cmd_final = Vec<double, 6>::Zero();
   Q6 rate_prev = Q6::Zero();
   sum.min_sigma = 1e300;
@@ -134,7 +137,12 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
     if (out.status == StepStatus::kRunning) sum.min_sigma = std::min(sum.min_sigma, static_cast<double>(out.sigma_min));
     const Vec3<double> refl = master.reflection_N();
     sum.reflection_err_N = std::max(sum.reflection_err_N, (refl - s.reflect_scale * F_M.head<3>()).cwiseAbs().maxCoeff());
-    if (k >= i_tail) F_tail += F_M;
+    if (k >= i_tail) {
+      F_tail += F_M;
+      hand_tail += master.hand_N();
+      F_lo = F_lo.cwiseMin(F_M);
+      F_hi = F_hi.cwiseMax(F_M);
+    }
     cmd_final = xdot_C;
 
     // The physics over one period.
@@ -189,8 +197,9 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
     const size_t a = static_cast<size_t>(i);
     sum.F_ss_N[a] = F_tail(i);
     sum.M_ss_Nm[a] = F_tail(3 + i);
+    sum.F_pp_N[a] = k > i_tail ? F_hi(i) - F_lo(i) : 0;
     sum.x_final_m[a] = dx(i);
-    sum.hand_final_N[a] = master.hand_N()(i);
+    sum.hand_mean_N[a] = hand_tail(i) / tail;
     const double K = s.K_F_lin_m_per_Ns[a];
     if (s.master == MasterKind::kPhantom) {
       // Steady stylus: p = set + r F / k_h, F = scale p / K_F  ->  F = want / (K_F - scale r / k_h).

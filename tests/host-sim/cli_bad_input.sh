@@ -3,26 +3,7 @@
 set -u
 bin=$1
 scenarios=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-fail=0
-passed=0
-
-expect_refusal() {  # description, expected stderr substring, args...
-  local what=$1 expect=$2
-  shift 2
-  local out=$work/out.csv
-  rm -f "$out"
-  "$bin" "$@" --csv "$out" >"$work/stdout" 2>"$work/stderr"
-  local rc=$?
-  local lines
-  lines=$(wc -l <"$work/stderr")
-  if [[ $rc -ne 2 ]]; then echo "FAIL $what: exit $rc, expected 2"; fail=$((fail + 1)); return; fi
-  if [[ $lines -ne 1 ]]; then echo "FAIL $what: $lines lines on stderr"; cat "$work/stderr"; fail=$((fail + 1)); return; fi
-  if ! grep -qF -- "$expect" "$work/stderr"; then echo "FAIL $what: got: $(cat "$work/stderr")"; fail=$((fail + 1)); return; fi
-  if [[ -e $out || -e $out.tmp || -s $work/stdout ]]; then echo "FAIL $what: output written"; fail=$((fail + 1)); return; fi
-  passed=$((passed + 1))
-}
+. "$(dirname "${BASH_SOURCE[0]}")/../support/expect_refusal.sh"
 
 expect_refusal "positive k_F" "fma.k_F = 0.01: unstable in contact: Routh-Hurwitz needs a0 = -kP k_E k_F > 0" \
   run "$scenarios/1p_paper.toml" --fma.k_F=0.01

@@ -118,8 +118,9 @@ TEST(Sim6Paper, CornerInFloatAndInTorqueMode) {
   expect_steady_forces(run_6dof(load("6dof_corner.toml", {"servo.mode=\"torque\"", "run.duration=30"})), 3.0, "torque mode");
 }
 
-// Force reflection: every tick the master's output is reflect_scale F_M; at the end the hand
-// holds the stylus against it, and the steady force is the one the hand's spring predicts.
+// Force reflection: every tick the master's output is reflect_scale F_M; in the steady window
+// the hand holds the stylus against it (means: the stylus wiggles with the contact), and the
+// steady force is the one the hand's spring predicts.
 TEST(Sim6Paper, PhantomForceReflection) {
   const Scenario6 s = load("6dof_phantom.toml");
   Trace6 t;
@@ -134,7 +135,7 @@ TEST(Sim6Paper, PhantomForceReflection) {
   for (int i = 0; i < 3; ++i) {
     const size_t k = static_cast<size_t>(i);
     const double felt = -s.reflect_scale * r.F_ss_N[k];
-    EXPECT_NEAR(r.hand_final_N[k], felt, 0.05 * std::abs(felt) + 0.05) << "axis " << "XYZ"[i];
+    EXPECT_NEAR(r.hand_mean_N[k], felt, 0.03 * std::abs(felt)) << "axis " << "XYZ"[i];
   }
 }
 

@@ -29,10 +29,11 @@ struct Summary6 {
   bool ok = false;              ///< ran to the end (no NaN, no amplifier fault)
   std::string error;            ///< why the run could not start (model, configuration), else ""
   int ticks = 0;
-  // Steady state: means over the last second of the run, on the translational axes of {M}.
+  // Steady state: means over the last 4 s of the run (at most its second half), translational axes of {M}.
   Arr3 F_ss_N{};                ///< measured (the controller's F_M)
   Arr3 F_theory_N{};            ///< s xdot_C / K_F with the final command (0 where K_F = 0); phantom: phantom_theory_N
   Arr3 F_err_pct{};             ///< 100 (measured - theory) / theory (0 where the theory is 0)
+  Arr3 F_pp_N{};                ///< peak-to-peak of F_M over the same window (the wiggle)
   Arr3 M_ss_Nm{};
   Arr3 x_final_m{};             ///< peg-tip displacement at the end, start tool frame
   double max_force_N = 0;       ///< largest |f_M| during the run
@@ -56,7 +57,7 @@ struct Summary6 {
   // Force reflection: largest |F_master - reflect_scale F_M| over the run (N).
   double reflection_err_N = 0;
   Arr3 phantom_theory_N{};      ///< phantom master: the steady force with the hand's reaction
-  Arr3 hand_final_N{};          ///< phantom master: the hand's force on the stylus at the end
+  Arr3 hand_mean_N{};           ///< phantom master: the hand's force on the stylus, mean over the steady window
   // Speed.
   double wall_s = 0;
   double real_time_factor = 0;
