@@ -221,4 +221,28 @@ TEST(AtiSensor, CalibrationReadOutTimesOutOnASilentBoard) {
   EXPECT_EQ(reader.step(), 0);
 }
 
+// An element the float sensor cannot carry is a bad calibration, as in the board configuration
+// (|element| <= 1e9): the reader took -3e38, and the float wrench overflowed to -inf (found by
+// tests/fuzz/fuzz_ati).
+TEST(AtiSensor, ImplausibleCalibrationIsRefused) {
+  using R = ntrfc::hal::ati::AtiCalibrationReader::Result;
+  for (const float v : {-3.0e38f, 1.5e9f, 1e9f}) {
+    VirtualCanBus<64, 4, 4> bus;
+    VirtualCanBus<64, 4, 4>::Endpoint host, board;
+    bus.attach(host);
+    bus.attach(board);
+    ati::Calibration cal = mini45_like();
+    cal.matrix[0][5] = v;
+    ntrfc::sim::AtiFtEmulator emu{board, 0x0A, cal};
+    ntrfc::hal::ati::AtiCalibrationReader reader(host, 0x0A, 10);
+    reader.start();
+    R result = R::kBusy;
+    for (int ticks = 0; ticks < 100 && result == R::kBusy; ++ticks) {
+      emu.poll();
+      result = reader.poll();
+    }
+    EXPECT_EQ(result, v == 1e9f ? R::kDone : R::kBadCalibration) << v;
+  }
+}
+
 }  // namespace

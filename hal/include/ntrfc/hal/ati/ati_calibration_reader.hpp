@@ -51,7 +51,7 @@ class AtiCalibrationReader {
       } else if (step_ == 6 && parse_counts_per_unit(f, base_, cpf, cpt)) {
         cal_.counts_per_force = cpf;
         cal_.counts_per_torque = cpt;
-        result_ = cpf == 0 || cpt == 0 || !finite_matrix() ? Result::kBadCalibration : Result::kDone;
+        result_ = cpf == 0 || cpt == 0 || !plausible_matrix() ? Result::kBadCalibration : Result::kDone;
         return result_;
       }
     }
@@ -74,10 +74,12 @@ class AtiCalibrationReader {
     if (step_ < 6) bus_.send(request(base_, kReadMatrixRowA, static_cast<std::uint8_t>(step_)));
     else bus_.send(request(base_, kReadCountsPerUnit));
   }
-  bool finite_matrix() const {
+  /// Every element finite and within +-1e9, the board configuration's range for ft.matrix: with
+  /// 16-bit gauges and counts of at least 1 the wrench then stays finite in float too.
+  bool plausible_matrix() const {
     for (const auto& row : cal_.matrix)
       for (float v : row)
-        if (!(v == v) || v > 3.4e38f || v < -3.4e38f) return false;
+        if (!(v >= -1e9f && v <= 1e9f)) return false;
     return true;
   }
 
