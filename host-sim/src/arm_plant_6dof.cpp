@@ -197,6 +197,10 @@ std::string lab_mjcf(const Scenario6& s) {
   environment(x, s);
   x << "    </body>\n"
     << "  </worldbody>\n"
+    << "  <equality>\n";
+  // A brake per joint (fault injection: a seized joint), off until set_brake().
+  for (int i = 1; i <= 6; ++i) x << "    <joint name='brake" << i << "' joint1='j" << i << "' active='false'/>\n";
+  x << "  </equality>\n"
     << "  <sensor>\n    <force name='ft_force' site='ft'/>\n    <torque name='ft_torque' site='ft'/>\n  </sensor>\n"
     << "</mujoco>\n";
   return x.str();
@@ -276,12 +280,54 @@ std::string ArmPlant6::load(const Scenario6& s) {
 }
 
 void ArmPlant6::command_position(const Q6& theta_C) {
+  if (amps_.quick_stopped) return;
   amps_.target_prev = amps_.target;
   amps_.target = theta_C;
   amps_.t_target_s = d_->time;
 }
 
-void ArmPlant6::command_effort(const Q6& effort_Nm) { effort_ = effort_Nm; }
+void ArmPlant6::command_effort(const Q6& effort_Nm) {
+  if (amps_.quick_stopped) return;
+  effort_ = effort_Nm;
+}
+
+void ArmPlant6::quick_stop() {
+  if (amps_.quick_stopped) return;
+  amps_.quick_stopped = true;
+  amps_.target = amps_.target_prev = q();
+  amps_.t_target_s = d_->time;
+  if (s_.servo_mode == ServoMode::kTorque) amps_hold_ = true;  // the drives' own position loop holds
+}
+
+void ArmPlant6::release_quick_stop(const Q6& theta) {
+  amps_.quick_stopped = false;
+  amps_hold_ = false;
+  amps_.fault = false;
+  amps_.fault_joint = -1;
+  amps_.target = amps_.target_prev = theta;
+  amps_.t_target_s = d_->time;
+}
+
+void ArmPlant6::set_brake(int j, bool on) {
+  // An equality constraint holds the joint where it is (its solver, not an inflated inertia, so
+  // the contacts' softness does not change).
+  const int eq = mj_name2id(m_, mjOBJ_EQUALITY, ("brake" + std::to_string(j + 1)).c_str());
+  for (int k = 0; k < mjNEQDATA; ++k) m_->eq_data[eq * mjNEQDATA + k] = 0;
+  m_->eq_data[eq * mjNEQDATA] = d_->qpos[qadr_[static_cast<size_t>(j)]];
+  m_->eq_active[eq] = on ? 1 : 0;
+}
+
+Vec3<double> ArmPlant6::contact_force_B() const {
+  Vec3<double> sum = Vec3<double>::Zero();
+  for (int c = 0; c < d_->ncon; ++c) {
+    mjtNum f[6];
+    mj_contactForce(m_, d_, c, f);
+    const mjtNum* R = d_->contact[c].frame;  // rows: normal, then the two tangents
+    const double sign = d_->contact[c].geom1 == peg_geom_ ? 1.0 : -1.0;  // one side's convention for every contact
+    for (int k = 0; k < 3; ++k) sum += sign * f[k] * Vec3<double>(R[3 * k], R[3 * k + 1], R[3 * k + 2]);
+  }
+  return sum;
+}
 
 void ArmPlant6::amps_torque(double* tau) {
   const double dt = s_.dt_s();
@@ -313,7 +359,7 @@ void ArmPlant6::amps_torque(double* tau) {
 void ArmPlant6::step() {
   mju_zero(d_->qfrc_applied, m_->nv);
   if (amps_enabled_) {
-    if (s_.servo_mode == ServoMode::kCsp) {
+    if (s_.servo_mode == ServoMode::kCsp || amps_hold_) {
       amps_torque(d_->qfrc_applied);
     } else {
       for (int i = 0; i < 6; ++i) {

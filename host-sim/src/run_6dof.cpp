@@ -7,40 +7,12 @@
 #include <mujoco/mujoco.h>
 
 #include "ntrfc/controller.hpp"
-#include "ntrfc/hal/control_tick.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 #include "ntrfc/sim/devices_6dof.hpp"
+#include "ntrfc/sim/lab_6dof.hpp"
 
 namespace ntrfc::sim {
 namespace {
-
-template <class S>
-SerialChainConfig<S, 6> cast_config(const SerialChainConfig<double, 6>& c) {
-  SerialChainConfig<S, 6> o;
-  for (int i = 0; i < 6; ++i) {
-    const auto& j = c.chain.joints[static_cast<size_t>(i)];
-    auto& k = o.chain.joints[static_cast<size_t>(i)];
-    k.origin.R = j.origin.R.cast<S>();
-    k.origin.p = j.origin.p.cast<S>();
-    k.axis = j.axis.cast<S>();
-    k.type = j.type;
-    k.lower = static_cast<S>(j.lower);
-    k.upper = static_cast<S>(j.upper);
-  }
-  o.chain.T_last_F.R = c.chain.T_last_F.R.cast<S>();
-  o.chain.T_last_F.p = c.chain.T_last_F.p.cast<S>();
-  o.T_F_S.R = c.T_F_S.R.cast<S>();
-  o.T_F_S.p = c.T_F_S.p.cast<S>();
-  o.T_F_T.R = c.T_F_T.R.cast<S>();
-  o.T_F_T.p = c.T_F_T.p.cast<S>();
-  o.mrf = c.mrf;
-  o.gravity_B = c.gravity_B.cast<S>();
-  o.payload_mass_kg = static_cast<S>(c.payload_mass_kg);
-  o.payload_com_S = c.payload_com_S.cast<S>();
-  o.resolved_rate.sigma_threshold = static_cast<S>(c.resolved_rate.sigma_threshold);
-  o.resolved_rate.lambda_max = static_cast<S>(c.resolved_rate.lambda_max);
-  return o;
-}
 
 Transform<double> body_pose(const mjModel* m, const mjData* d, const char* name) {
   const int b = mj_name2id(m, mjOBJ_BODY, name);
@@ -54,50 +26,13 @@ Transform<double> body_pose(const mjModel* m, const mjData* d, const char* name)
 
 template <class S>
 Summary6 run(const Scenario6& s, Trace6* trace) {
-  using Kin = SerialChainKinematics<S, 6>;
-  using Controller = NtrfcController<S, Kin>;
   Summary6 sum;
-
-  ArmPlant6 plant;
-  sum.error = plant.load(s);
+  Lab6<S> lab(s);
+  sum.error = lab.error();
   if (!sum.error.empty()) return sum;
-  const SerialChainConfig<double, 6> kin_d = lab_kinematics(s);
-  Controller ctl{Kin(cast_config<S>(kin_d))};
-
-  typename Controller::Params p;
-  p.dt_s = static_cast<S>(s.dt_s());
-  for (int i = 0; i < 3; ++i) {
-    p.law.K_F(i) = static_cast<S>(s.K_F_lin_m_per_Ns[static_cast<size_t>(i)]);
-    p.law.K_F(3 + i) = static_cast<S>(s.K_F_ang_rad_per_Nms[static_cast<size_t>(i)]);
-    p.fma.deadband_S(i) = static_cast<S>(s.deadband_N);
-    p.fma.deadband_S(3 + i) = static_cast<S>(s.deadband_Nm);
-  }
-  p.fma.lpf_cutoff_hz = static_cast<S>(s.lowpass_hz);
-  for (int i = 0; i < 6; ++i) {
-    const size_t k = static_cast<size_t>(i);
-    p.servo.kP(i) = static_cast<S>(s.kP_Nm_per_rad[k]);
-    p.servo.kD(i) = static_cast<S>(s.kD_Nms_per_rad[k]);
-    p.theta_min(i) = static_cast<S>(kin_d.chain.joints[k].lower);
-    p.theta_max(i) = static_cast<S>(kin_d.chain.joints[k].upper);
-    p.thetadot_max(i) = static_cast<S>(s.velocity_limit_rad_s[k]);
-  }
-  if (ctl.configure(p) != ConfigStatus::kOk) {
-    sum.error = "the controller refused its parameters";
-    return sum;
-  }
-
-  SimMaster6<S> master(s);
-  SimForceTorque6<S> ft(plant);
-  SimServoAmps6<S> amps(plant, s.servo_mode);
-  hal::ControlTick<Controller, S> tick(ctl, master, ft, amps);
-  if (!tick.start()) {
-    sum.error = "the control tick did not start (a device or the first joint reading failed)";
-    return sum;
-  }
-  if (s.tare) ctl.request_tare(200);
+  ArmPlant6& plant = lab.plant();
 
   const int n = static_cast<int>(std::llround(s.duration_s * s.control_rate_hz));
-  const int sub = std::max(1, static_cast<int>(std::llround(s.dt_s() / s.physics_step_s)));
   const Transform<double> T0 = plant.tool_start_B();
   const Vec3<double> tip0 = plant.peg_tip_B(), axis0 = plant.peg_axis_B();
   const Transform<double> T_env = body_pose(plant.model(), plant.data(), "environment");
@@ -116,16 +51,11 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
   const auto t_wall = std::chrono::steady_clock::now();
   int k = 0;
   for (; k < n; ++k) {
-    const auto& out = tick.tick();
-    master.write_reflection(out.F_M);
+    lab.tick();  // the control tick, then the physics over the period
+    const auto& out = lab.last();
     const Vec<double, 6> F_M = out.F_M.template cast<double>();
     const Q6 rate = out.thetadot_C.template cast<double>();
-    Vec<double, 6> xdot_C;
-    {
-      Cartesian<S, 6> c;
-      master.read_rate(c);  // the command this tick used (the master advances below)
-      xdot_C = c.template cast<double>();
-    }
+    const Vec<double, 6> xdot_C = lab.xdot_C();
     const bool finite = F_M.allFinite() && rate.allFinite() && out.theta_C.allFinite();
     if (!finite) sum.any_nan = true;
     if (out.status != StepStatus::kRunning) ++sum.held_ticks;
@@ -135,19 +65,16 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
     if (k > 0) sum.max_rate_step_rad_s = std::max(sum.max_rate_step_rad_s, (rate - rate_prev).cwiseAbs().maxCoeff());
     rate_prev = rate;
     if (out.status == StepStatus::kRunning) sum.min_sigma = std::min(sum.min_sigma, static_cast<double>(out.sigma_min));
-    const Vec3<double> refl = master.reflection_N();
+    const Vec3<double> refl = lab.master().reflection_N();
     sum.reflection_err_N = std::max(sum.reflection_err_N, (refl - s.reflect_scale * F_M.head<3>()).cwiseAbs().maxCoeff());
     if (k >= i_tail) {
       F_tail += F_M;
-      hand_tail += master.hand_N();
+      hand_tail += lab.master().hand_N();
       F_lo = F_lo.cwiseMin(F_M);
       F_hi = F_hi.cwiseMax(F_M);
     }
     cmd_final = xdot_C;
 
-    // The physics over one period.
-    master.advance(s.dt_s());
-    for (int j = 0; j < sub; ++j) plant.step();
     sum.max_contact_N = std::max(sum.max_contact_N, plant.contact_normal_N());
     const Q6 q = plant.q();
     sum.min_q5_abs_rad = std::min(sum.min_q5_abs_rad, std::abs(q(4)));
@@ -188,7 +115,8 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall).count();
   sum.ticks = k;
   sum.real_time_factor = sum.wall_s > 0 ? k * s.dt_s() / sum.wall_s : 0;
-  tick.stop();
+  sum.supervisor_state = to_string(lab.supervisor().state());
+  sum.supervisor_reason = to_string(lab.supervisor().last_reason());
 
   const int tail = std::max(1, k - i_tail);
   F_tail /= tail;
@@ -216,7 +144,7 @@ Summary6 run(const Scenario6& s, Trace6* trace) {
   sum.amp_fault = plant.amps().fault;
   sum.amp_fault_joint = plant.amps().fault_joint;
   sum.worst_following_error_rad = plant.amps().worst_following_error_rad;
-  sum.ok = !sum.any_nan && !sum.amp_fault && k == n;
+  sum.ok = !sum.any_nan && !sum.amp_fault && k == n && !lab.supervisor().stop_motion();
   return sum;
 }
 

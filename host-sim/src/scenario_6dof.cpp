@@ -1,5 +1,6 @@
 #include "ntrfc/sim/scenario_6dof.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -109,6 +110,14 @@ const std::vector<Field>& fields() {
         N1("environment", "approach_gap_m", approach_gap_m, non_negative),
         N1("environment", "misalign_deg", misalign_deg, any),
         N1("environment", "offset_m", offset_m, any),
+        N1("supervisor", "contact_force_max_N", contact_force_max_N, positive),
+        N1("supervisor", "contact_moment_max_Nm", contact_moment_max_Nm, positive),
+        N1("supervisor", "master_timeout_ms", master_timeout_ms, positive),
+        N1("supervisor", "hold_ramp_ms", hold_ramp_ms, positive),
+        N1("supervisor", "ft_frozen_ms", ft_frozen_ms, positive),
+        N1("supervisor", "ft_range_N", ft_range_N, positive),
+        N1("supervisor", "ft_range_Nm", ft_range_Nm, positive),
+        N1("supervisor", "following_error_deg", sup_following_error_deg, positive),
     };
     Field x{"run", "scalar"};
     x.text = [](Scenario6& s, const std::string& w) {
@@ -158,6 +167,12 @@ const std::vector<Field>& fields() {
     v.push_back(x);
     x = Field{"environment", "hole_clearance_m"};
     x.list = [](Scenario6& s) { return &s.hole_clearance_m; };
+    v.push_back(x);
+    x = Field{"supervisor", "ft_stale_ticks"};
+    x.integer = [](Scenario6& s, long long n) { s.ft_stale_ticks = static_cast<int>(std::min(n, 60001LL)); return n; };
+    v.push_back(x);
+    x = Field{"supervisor", "overruns_in_row"};
+    x.integer = [](Scenario6& s, long long n) { s.overruns_in_row = static_cast<int>(std::min(n, 60001LL)); return n; };
     v.push_back(x);
     x = Field{"environment", "hole_index"};
     x.integer = [](Scenario6& s, long long n) { s.hole_index = static_cast<int>(n); return static_cast<long long>(s.hole_index); };
@@ -267,6 +282,10 @@ std::string validate_scenario_6dof(const Scenario6& s) {
       return "arm.start_q_deg: joint " + std::to_string(i + 1) + " at " + fmt(q / kDeg) + " deg is outside its range [" +
              fmt(lo[i] / kDeg) + ", " + fmt(hi[i] / kDeg) + "]";
   }
+  if (s.master_timeout_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.master_timeout_ms: more than 60000 control ticks";
+  if (s.ft_frozen_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.ft_frozen_ms: more than 60000 control ticks";
+  if (s.ft_stale_ticks < 1 || s.ft_stale_ticks > 60000) return "supervisor.ft_stale_ticks: must be in 1..60000";
+  if (s.overruns_in_row < 1 || s.overruns_in_row > 60000) return "supervisor.overruns_in_row: must be in 1..60000";
   if (s.master == MasterKind::kPhantom) {
     for (int i = 0; i < 3; ++i) {
       if (s.angular_rad_per_s[static_cast<size_t>(i)] != 0)

@@ -115,7 +115,10 @@ TEST(Sim6Paper, ZOnlySteadyForce) {
 // it settles later, so the run is longer).
 TEST(Sim6Paper, CornerInFloatAndInTorqueMode) {
   expect_steady_forces(run_6dof(load("6dof_corner.toml", {"run.scalar=\"float\""})), 3.0, "float");
-  expect_steady_forces(run_6dof(load("6dof_corner.toml", {"servo.mode=\"torque\"", "run.duration=30"})), 3.0, "torque mode");
+  // The firmware's softer PD lags by up to 1.3 deg in contact: the supervisor's window is widened.
+  expect_steady_forces(run_6dof(load("6dof_corner.toml", {"servo.mode=\"torque\"", "run.duration=30",
+                                                          "supervisor.following_error_deg=3"})),
+                       3.0, "torque mode");
 }
 
 // Force reflection: every tick the master's output is reflect_scale F_M; in the steady window

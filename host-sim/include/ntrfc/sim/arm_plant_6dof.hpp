@@ -41,6 +41,7 @@ struct CspAmps {
   Q6 target_prev = Q6::Zero(), target = Q6::Zero();
   double t_target_s = 0;    ///< when the current target arrived
   bool fault = false;
+  bool quick_stopped = false;
   int fault_joint = -1;
   double worst_following_error_rad = 0;
 };
@@ -74,6 +75,15 @@ class ArmPlant6 {
   void command_position(const Q6& theta_C);
   void command_effort(const Q6& effort_Nm);
   const CspAmps& amps() const { return amps_; }
+  /// CiA 402 quick stop: each drive stops and holds the position where the quick stop found
+  /// its joint, and takes no new target.
+  void quick_stop();
+  /// After a reset: the drives take targets again, starting from `theta` (where they hold).
+  void release_quick_stop(const Q6& theta);
+  /// A seized joint (fault injection): joint `j` held where it is by a brake, or released.
+  void set_brake(int j, bool on);
+  /// The sum of the contact forces on the peg, in the base frame (N).
+  Vec3<double> contact_force_B() const;
   void set_amps_enabled(bool on) { amps_enabled_ = on; }
 
   /// The tool point (peg tip centre) and the peg's axis in the base frame, from the simulation.
@@ -98,6 +108,7 @@ class ArmPlant6 {
   mjData_* d_ = nullptr;
   CspAmps amps_;
   bool amps_enabled_ = true;
+  bool amps_hold_ = false;  ///< torque mode after a quick stop: the drives' own position loop holds
   Q6 effort_ = Q6::Zero();
   std::array<int, 6> qadr_{}, dadr_{};
   int spring_qadr_ = -1;

@@ -26,7 +26,8 @@ struct Trace6 {
 };
 
 struct Summary6 {
-  bool ok = false;              ///< ran to the end (no NaN, no amplifier fault)
+  bool ok = false;              ///< ran to the end (no NaN, no amplifier fault, no supervisor stop)
+  std::string supervisor_state, supervisor_reason;  ///< at the end, and the last transition's reason
   std::string error;            ///< why the run could not start (model, configuration), else ""
   int ticks = 0;
   // Steady state: means over the last 4 s of the run (at most its second half), translational axes of {M}.

@@ -105,6 +105,17 @@ struct Scenario6 {
   double misalign_deg = 0;            ///< hole: board turned about the tool's Z axis
   double offset_m = 0;                ///< hole: hole axis displaced along the tool's Y axis
 
+  // [supervisor] the firmware's safety supervisor (firmware/include/ntrfc/supervisor.hpp)
+  double contact_force_max_N = 250;     ///< protective stop above this |f_M|
+  double contact_moment_max_Nm = 20;    ///< and above this |m_M|
+  double master_timeout_ms = 20;        ///< master silent this long: holding (command ramps to 0)
+  double hold_ramp_ms = 100;
+  int ft_stale_ticks = 5;
+  double ft_frozen_ms = 500;
+  double ft_range_N = 1000, ft_range_Nm = 40;  ///< |F_S| at or beyond: saturated
+  double sup_following_error_deg = 0.5; ///< |theta_C - theta_A| beyond this: fault (CSP: 0.16 deg at most in the corner)
+  int overruns_in_row = 3;
+
   double dt_s() const { return 1.0 / control_rate_hz; }
 };
 
