@@ -59,8 +59,14 @@ void Station1P::on_sync() {
   const double target_rate = have_prev_target_ ? (target_m - prev_target_m_) / dt_s_ : 0.0;
   prev_target_m_ = target_m;
   have_prev_target_ = true;
-  const bool holding = drive_.operation_enabled() || drive_.state() == hal::cia402::State::kQuickStopActive;
-  const double f_A = holding ? scenario_.kP * (target_m - plant_.L_A()) + scenario_.kD * (target_rate - plant_.Ldot_A()) : 0.0;
+  // Quick stop active: the drive holds the position where the quick stop found it, whatever
+  // targets arrive (CiA 402: decelerate, then hold; the master sends target = actual meanwhile).
+  const bool quick_stop = drive_.state() == hal::cia402::State::kQuickStopActive;
+  if (quick_stop && !quick_stop_latched_) quick_stop_hold_m_ = plant_.L_A();
+  quick_stop_latched_ = quick_stop;
+  double f_A = 0.0;
+  if (quick_stop) f_A = scenario_.kP * (quick_stop_hold_m_ - plant_.L_A()) - scenario_.kD * plant_.Ldot_A();
+  else if (drive_.operation_enabled()) f_A = scenario_.kP * (target_m - plant_.L_A()) + scenario_.kD * (target_rate - plant_.Ldot_A());
   if (brake_) plant_.set_state(plant_.L_A(), 0.0);
   else plant_.advance(f_A, dt_s_);
   drive_.set_position_counts(zero_counts_ + static_cast<std::int32_t>(std::lround(plant_.L_A() * counts_per_m_)));
@@ -72,6 +78,12 @@ void Station1P::on_sync() {
 }
 
 void Station1P::send_command() {
+  if (board_.master_station_control && !control_silent_) {
+    namespace ml = hal::master_link;
+    const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
+    buses_.master.send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
+    reset_pending_ = false;
+  }
   if (master_silent_) return;
   double lin[3] = {0, 0, 0}, ang[3] = {0, 0, 0};
   const double rate = scenario_.op.at(t_s());

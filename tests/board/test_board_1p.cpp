@@ -108,6 +108,87 @@ TEST(Board1P, ADriveFaultWhileRunningStopsTheArm) {
   EXPECT_EQ(lab.station->drive().state(), hal::cia402::State::kFault);
 }
 
+// Station control: the emergency stop from the operator's station stops the arm (quick stop
+// within two periods, theta_C held) and the board waits, without shutting down, for the
+// operator's reset; refused while the button is pressed, accepted once released, and the loop
+// runs on to the same steady force.
+TEST(Board1P, StationEmergencyStopHoldsUntilTheOperatorResets) {
+  Lab lab({"master.station_control=true"});
+  lab.run_until(board::BoardPhase::kRunning, 2000);
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+  for (int k = 0; k < 3000; ++k) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+  lab.station->set_estop(true);
+  int k = 0;
+  for (; k < 10 && lab.board->phase() == board::BoardPhase::kRunning; ++k) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+  EXPECT_LE(k, 2) << "the stop took " << k << " ticks after the frame";  // the frame, then the tick that reads it
+  EXPECT_EQ(lab.board->supervisor().state(), SupervisorState::kEmergencyStop);
+  lab.tick();
+  lab.tick();
+  EXPECT_NE(lab.station->drive().state(), hal::cia402::State::kOperationEnabled);
+  const double held = lab.board->last().theta_C(0);
+  for (int i = 0; i < 1000; ++i) lab.tick();
+  EXPECT_FALSE(lab.board->done()) << "shut down instead of waiting for the reset";
+  EXPECT_EQ(lab.board->last().theta_C(0), held);
+
+  lab.station->request_reset();  // the button is still pressed
+  for (int i = 0; i < 20; ++i) lab.tick();
+  EXPECT_EQ(lab.board->resets_refused(), 1u);
+  EXPECT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+
+  lab.station->set_estop(false);
+  for (int i = 0; i < 20; ++i) lab.tick();
+  lab.station->request_reset();
+  for (int i = 0; i < 500 && lab.board->phase() != board::BoardPhase::kRunning; ++i) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+  EXPECT_EQ(lab.board->resets(), 1u);
+  // Re-armed at the measured position (the drive held where its quick stop found the joint, the
+  // PD's following error short of the last target): the first command is no jump for the joint.
+  EXPECT_NEAR(lab.board->last().theta_C(0), lab.station->plant().L_A(), 1e-3) << "a jump at re-enable";
+  for (int i = 0; i < 5000; ++i) {
+    lab.tick();
+    ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason() << " at " << i;
+  }
+  const double expected = lab.scenario.op.rate_mps / lab.cfg.k_F[0];
+  EXPECT_NEAR(lab.board->mean_F_M(500), expected, 0.03 * std::fabs(expected));
+  EXPECT_EQ(lab.station->drive().state(), hal::cia402::State::kOperationEnabled);
+}
+
+// The CONTROL frames are a heartbeat: their silence is an emergency stop (fail-safe), and a
+// supervisor fault (here a drive's EMCY) also waits for the reset, which resets the drive.
+TEST(Board1P, StationControlSilenceIsAnEmergencyStopAndAFaultWaitsForReset) {
+  Lab lab({"master.station_control=true", "master.control_timeout_ms=50"});
+  lab.run_until(board::BoardPhase::kRunning, 2000);
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+  for (int k = 0; k < 500; ++k) lab.tick();
+  lab.station->set_control_silent(true);
+  int k = 0;
+  for (; k < 100 && lab.board->phase() == board::BoardPhase::kRunning; ++k) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+  EXPECT_EQ(lab.board->supervisor().state(), SupervisorState::kEmergencyStop);
+  EXPECT_GE(k, 50);
+  EXPECT_LE(k, 53);
+  lab.station->set_control_silent(false);
+  for (int i = 0; i < 20; ++i) lab.tick();
+  lab.station->request_reset();
+  for (int i = 0; i < 500 && lab.board->phase() != board::BoardPhase::kRunning; ++i) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+
+  const_cast<sim::Cia402DriveEmulator&>(lab.station->drive()).inject_fault(0x2310);
+  for (int i = 0; i < 10 && lab.board->phase() == board::BoardPhase::kRunning; ++i) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
+  EXPECT_EQ(lab.board->supervisor().last_reason(), StopReason::kServoEmcy);
+  for (int i = 0; i < 200; ++i) lab.tick();
+  EXPECT_FALSE(lab.board->done());
+  EXPECT_EQ(lab.station->drive().state(), hal::cia402::State::kFault);
+  lab.station->request_reset();
+  for (int i = 0; i < 1000 && lab.board->phase() != board::BoardPhase::kRunning; ++i) lab.tick();
+  ASSERT_EQ(lab.board->phase(), board::BoardPhase::kRunning) << lab.board->fault_reason();
+  EXPECT_EQ(lab.board->resets(), 2u);
+  EXPECT_EQ(lab.station->drive().state(), hal::cia402::State::kOperationEnabled);
+}
+
 TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
   struct Case {
     std::string override_, expect;
@@ -121,6 +202,8 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"servo.heartbeat_timeout_ms=20", "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms"},
       {"ft.calibration=\"guess\"", "ft.calibration: must be \"bus\""},
       {"ft.base_id=0x30", "master.base_id: its frames (0x300..+2) overlap"},
+      {"master.control_timeout_ms=0", "master.control_timeout_ms: must be in [1, 10000]"},
+      {"master.station_control=1", "master.station_control: must be"},
       {"can.interface=\"\"", "can.interface: must be an interface name"},
       {"master.reflect=1", "master.reflect: must be true or false"},
       {"board.colour=\"red\"", "board.colour: unknown field"},
@@ -130,7 +213,10 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
   for (const auto& c : cases) {
     const auto r = board::load_board_config(kConfig, {c.override_});
     EXPECT_FALSE(r.ok) << c.override_;
-    EXPECT_EQ(r.error.find(kConfig + ": " + c.expect), 0u) << c.override_ << " -> " << r.error;
+    // The flag is named when its own value is at fault; a consistency error names the file.
+    const std::string flag = c.override_.substr(0, c.override_.find('='));
+    const std::string where = c.expect.substr(0, c.expect.find(':')) == flag ? "command line (--" + flag + ")" : kConfig;
+    EXPECT_EQ(r.error.find(where + ": " + c.expect), 0u) << c.override_ << " -> " << r.error;
     EXPECT_EQ(r.error.find('\n'), std::string::npos);
   }
   EXPECT_EQ(board::load_board_config("/nonexistent.toml").error.find("/nonexistent.toml: "), 0u);

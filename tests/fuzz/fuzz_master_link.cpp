@@ -1,4 +1,4 @@
-// Master link: decode3 on one frame built from the input, encode3 against decode3 on any values
+// Master link: decode3 and decode_control on one frame built from the input, encode3 against decode3 on any values
 // (NaN and infinities included), and a MasterLinkDevice fed arbitrary frames and well-formed
 // command pairs from an honest station, while it reads rates and writes force reflection.
 //
@@ -21,7 +21,17 @@ using namespace ntrfc::hal::master_link;
 using ntrfc::fuzz::Input;
 using ntrfc::fuzz::same_frame;
 
+// A CONTROL frame decode_control accepts re-encodes to the same bytes and carries only the two
+// defined flags.
+void check_control(const CanFrame& f) {
+  std::uint8_t flags = 0, seq = 0;
+  if (!decode_control(f, flags, seq)) return;
+  FUZZ_CHECK((flags & ~(kEstopBit | kResetBit)) == 0);
+  FUZZ_CHECK_MSG(same_frame(encode_control(f.identifier(), flags, seq), f), "a decoded CONTROL frame re-encodes to the same bytes");
+}
+
 void check_decode(const CanFrame& f) {
+  check_control(f);
   for (const double lsb : {kRateLsb, kForceLsb}) {
     double v[3] = {0, 0, 0};
     std::uint8_t seq = 0;

@@ -114,6 +114,7 @@ DeviceFilters master_filters(const BoardConfig& c) {
   DeviceFilters d;
   add(d, c.master_base_id);
   add(d, c.master_base_id + 1);
+  if (c.master_station_control) add(d, c.master_base_id + 3);
   return d;
 }
 
@@ -153,7 +154,13 @@ void Board1P::tick() {
     case BoardPhase::kStopping: stopping(); break;
     case BoardPhase::kStopped: break;
     case BoardPhase::kFault:
-      // The amplifiers hold their quick stop; after a short hold, disable and NMT stop.
+      // Station control after a supervisor stop: the quick stop is held until the operator's
+      // reset (or a stop request). Otherwise the amplifiers hold their quick stop briefly, then
+      // disable and NMT stop.
+      if (resettable_ && !stop_requested_) {
+        fault_wait();
+        break;
+      }
       if (!shut_down_) {
         amps_.service();
         if (phase_ticks_ > config_.ticks(50)) {
@@ -246,6 +253,7 @@ hal::DeviceStatus Board1P::step_supervised() {
   si.bus = bus == hal::CanBusState::kBusOff ? BusCondition::kBusOff
            : bus == hal::CanBusState::kErrorPassive ? BusCondition::kErrorPassive : BusCondition::kErrorActive;
   si.overran = overran_;
+  si.estop = config_.master_station_control && master6_.estop(static_cast<std::uint16_t>(config_.ticks(config_.master_control_timeout_ms)));
   in.xdot_C = sup_.update(si);
 
   // The supervisor owns the master link's validity (it ramps the command down); the controller
@@ -271,6 +279,8 @@ void Board1P::running() {
     // Controlled stop: theta_C held (this tick's step integrated nothing), quick stop now.
     amps_.quick_stop();
     stop_tick_ = ticks_;
+    resettable_ = config_.master_station_control;
+    resets_seen_ = master6_.reset_requests();  // only a request made after the stop counts
     return fail(std::string("supervisor: ") + to_string(sup_.last_reason()));
   }
   const auto& out = out_;
@@ -292,6 +302,35 @@ void Board1P::running() {
     phase_ = BoardPhase::kStopping;
     phase_ticks_ = 0;
   }
+}
+
+void Board1P::fault_wait() {
+  // Keep reading the devices so that the supervisor sees whether the cause is still there (the
+  // step holds theta_C), and keep the quick stop (or the fault reset) going to the drives.
+  step_supervised();
+  hal::JointCommand<Scalar, 1> none;
+  amps_.write_command(none);
+  if (master6_.reset_requests() != resets_seen_) {
+    resets_seen_ = master6_.reset_requests();
+    reset_pending_ = true;
+  }
+  if (!reset_pending_) return;
+  if (amps_.phase() == hal::ServoPhase::kFault) {
+    amps_.fault_reset();  // the drives first: the supervisor sees their fault as a present cause
+    return;
+  }
+  if (amps_.phase() == hal::ServoPhase::kResetting) return;
+  reset_pending_ = false;
+  if (!sup_.reset() || !amps_.enable()) {
+    ++resets_refused_;
+    return;
+  }
+  ++resets_;
+  resettable_ = false;
+  fault_reason_.clear();
+  stop_tick_ = 0;
+  phase_ = BoardPhase::kEnabling;
+  phase_ticks_ = 0;
 }
 
 void Board1P::stopping() {

@@ -144,7 +144,7 @@ class Reader {
   std::map<const toml::table*, std::set<std::string>> used_;
 };
 
-void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides, std::string& error) {
+void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides, std::string& error, std::set<std::string>& overridden) {
   for (const std::string& ov : overrides) {
     const auto eq = ov.find('=');
     const std::string key = ov.substr(0, eq);
@@ -179,6 +179,7 @@ void apply_overrides(toml::table& doc, const std::vector<std::string>& overrides
       return;
     }
     sec->insert_or_assign(key.substr(dot + 1), *parsed.get("v"));
+    overridden.insert(key);
   }
 }
 
@@ -202,7 +203,8 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
     return out;
   }
   std::string ov_error;
-  apply_overrides(doc, overrides, ov_error);
+  std::set<std::string> overridden;  // a bad value given on the command line names the flag
+  apply_overrides(doc, overrides, ov_error, overridden);
   if (!ov_error.empty()) {
     out.error = one_line(ov_error);
     return out;
@@ -324,10 +326,12 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   r.unknown(ft, "ft");
 
   const toml::table* m = r.ok() ? r.table(doc, "master") : nullptr;
-  r.integer(m, "master", "base_id", c.master_base_id, 0, 0x7FD);
+  r.integer(m, "master", "base_id", c.master_base_id, 0, 0x7FC);
   r.integer(m, "master", "timeout_ms", c.master_timeout_ms, 1, 10000);
   r.integer(m, "master", "axis", c.master_axis, 0, 5);
   r.boolean(m, "master", "reflect", c.master_reflect);
+  r.boolean(m, "master", "station_control", c.master_station_control, false);
+  r.integer(m, "master", "control_timeout_ms", c.master_control_timeout_ms, 1, 10000, false);
   r.unknown(m, "master");
 
   const toml::table* su = r.ok() ? r.table(doc, "supervisor") : nullptr;
@@ -350,18 +354,21 @@ BoardConfigLoad load_board_config(const std::string& path, const std::vector<std
   if (r.ok()) {
     const std::uint32_t ft_lo = static_cast<std::uint32_t>(c.ft_base_id) << 4, ft_hi = ft_lo + 0xF;
     auto clashes = [&](std::uint32_t id) { return id >= ft_lo && id <= ft_hi; };
-    for (std::uint32_t k = 0; k < 3; ++k)
+    const std::uint32_t master_frames = c.master_station_control ? 4 : 3;
+    for (std::uint32_t k = 0; k < master_frames; ++k)
       if (clashes(c.master_base_id + k))
-        r.fail("master.base_id", "its frames (" + hex(c.master_base_id) + "..+2) overlap the F/T sensor's identifiers");
+        r.fail("master.base_id", "its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) +
+                                     ") overlap the F/T sensor's identifiers");
     for (const auto& j : c.joints)
       for (std::uint32_t base : {0x080u, 0x180u, 0x200u, 0x580u, 0x600u, 0x700u})
-        if (r.ok() && (clashes(base + j.node) || (base + j.node >= c.master_base_id && base + j.node <= c.master_base_id + 2)))
+        if (r.ok() && (clashes(base + j.node) || (base + j.node >= c.master_base_id && base + j.node < c.master_base_id + master_frames)))
           r.fail("ft.base_id", "an identifier of the F/T sensor or the master link is also a CANopen identifier of node " +
                                    std::to_string(j.node));
   }
 
   if (!r.ok()) {
-    out.error = one_line(path + ": " + r.error);
+    const std::string field = r.error.substr(0, r.error.find(':'));
+    out.error = one_line((overridden.count(field) ? "command line (--" + field + ")" : path) + ": " + r.error);
     return out;
   }
   out.ok = true;

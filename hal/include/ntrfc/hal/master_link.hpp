@@ -6,7 +6,14 @@
 //     base+1 RATE_ANG  wx, wy, wz  i16 LE, 1e-4 rad/s per count  seq u8   crc8   (same seq)
 //   board -> station, every control tick (force reflection, optional):
 //     base+2 REFLECT_F fx, fy, fz  i16 LE, 0.01 N per count      seq u8   crc8
+//   station -> board, every station cycle, when the board is configured for station control:
+//     base+3 CONTROL   flags u8 (bit 0 emergency stop pressed, bit 1 reset request), 0 x 5,
+//                      seq u8, crc8
 //   crc8 = CRC-8/SMBUS (poly 0x07, init 0) over the identifier's low byte and bytes 0..6.
+//
+// Station control is fail-safe: no valid CONTROL frame for the configured timeout reads as the
+// emergency stop pressed (a safety relay's heartbeat, not a request). A reset request counts
+// once, on the first frame of a new sequence number that carries it.
 //
 // A command counts when both halves with the same sequence number and good checksums have
 // arrived, and the sequence number differs from the last accepted one. No new command for
@@ -72,6 +79,30 @@ inline bool decode3(const CanFrame& f, double lsb, double v[3], std::uint8_t& se
   return true;
 }
 
+constexpr std::uint8_t kEstopBit = 0x01;
+constexpr std::uint8_t kResetBit = 0x02;
+
+inline CanFrame encode_control(std::uint32_t id, std::uint8_t flags, std::uint8_t seq) {
+  std::uint8_t d[8] = {flags, 0, 0, 0, 0, 0, seq, 0};
+  const std::uint8_t idb = static_cast<std::uint8_t>(id);
+  d[7] = crc8(d, 7, crc8(&idb, 1));
+  return CanFrame::standard(id, 8, d);
+}
+
+/// Checks the length, the checksum and that the reserved bits and bytes are zero.
+inline bool decode_control(const CanFrame& f, std::uint8_t& flags, std::uint8_t& seq) {
+  if (f.len != 8 || f.extended() || f.rtr() || f.error()) return false;
+  const std::uint8_t idb = static_cast<std::uint8_t>(f.identifier());
+  if (crc8(f.data.data(), 7, crc8(&idb, 1)) != f.data[7]) return false;
+  if ((f.data[0] & ~(kEstopBit | kResetBit)) != 0) return false;
+  for (int i = 1; i < 6; ++i) {
+    if (f.data[static_cast<std::size_t>(i)] != 0) return false;
+  }
+  flags = f.data[0];
+  seq = f.data[6];
+  return true;
+}
+
 /// The board side: a MasterDevice reading rate commands, sending force reflection.
 template <class Scalar>
 class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
@@ -100,11 +131,23 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
           }
           have_[0] = have_[1] = false;
         }
+      } else if (id == base_ + 3) {
+        std::uint8_t flags = 0, cseq = 0;
+        if (decode_control(f, flags, cseq)) {
+          estop_pressed_ = (flags & kEstopBit) != 0;
+          if ((flags & kResetBit) && (!control_any_ || cseq != control_seq_)) ++reset_requests_;
+          control_seq_ = cseq;
+          control_any_ = true;
+          control_since_ = 0;
+        } else {
+          ++bad_frames_;
+        }
       } else if (id == base_ || id == base_ + 1) {
         ++bad_frames_;
       }
     }
     if (since_ < 0xFFFF) ++since_;
+    if (control_since_ < 0xFFFF) ++control_since_;
     for (int i = 0; i < 6; ++i) xdot_C(i) = static_cast<Scalar>(rate_[i]);
     if (!accepted_any_) return DeviceStatus::kStale;
     return since_ > timeout_ ? DeviceStatus::kFault : DeviceStatus::kOk;
@@ -115,6 +158,14 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
     const double f[3] = {static_cast<double>(F(0)), static_cast<double>(F(1)), static_cast<double>(F(2))};
     return bus_.send(encode3(base_ + 2, f, kForceLsb, reflect_seq_++));
   }
+
+  /// Station control: the emergency stop as the board must take it this tick, pressed or the
+  /// CONTROL frames silent for more than `timeout_ticks` (or never heard). Call after read_rate().
+  bool estop(std::uint16_t timeout_ticks) const {
+    return !control_any_ || estop_pressed_ || control_since_ > timeout_ticks;
+  }
+  /// Reset requests received so far (each new sequence number carrying the reset bit).
+  std::uint32_t reset_requests() const { return reset_requests_; }
 
   std::uint32_t commands() const { return commands_; }
   std::uint32_t bad_frames() const { return bad_frames_; }
@@ -132,6 +183,10 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   std::uint16_t since_ = 0;
   std::uint32_t commands_ = 0, bad_frames_ = 0;
   std::uint8_t reflect_seq_ = 0;
+  bool control_any_ = false, estop_pressed_ = true;
+  std::uint8_t control_seq_ = 0;
+  std::uint16_t control_since_ = 0;
+  std::uint32_t reset_requests_ = 0;
 };
 
 }  // namespace ntrfc::hal::master_link

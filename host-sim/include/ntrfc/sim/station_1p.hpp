@@ -9,7 +9,8 @@
 // (a drive is slaved to SYNC), whatever the wall clock does. At each SYNC the amplifier
 // reports the position sampled at that instant, then applies
 //   f_A = kP (theta_C - L_A) + kD (theta_C' - L_A')   (theta_C' from successive targets)
-// over the coming period (quick stop: the same loop on the held target; disabled: f_A = 0).
+// over the coming period (quick stop: the same loop holding the position where the quick stop
+// found the joint, targets ignored; disabled: f_A = 0).
 // The F/T sensor answers each request with the contact force at the current plant state; the
 // station sends one rate command per SYNC.
 #pragma once
@@ -61,6 +62,11 @@ class Station1P {
   void set_ft_offset_N(double f) { ft_offset_N_ = f; }
   /// The joint is stuck: the plant does not move whatever the amplifier does.
   void set_brake(bool b) { brake_ = b; }
+  /// Station control (board config master.station_control): the emergency-stop button, the
+  /// operator's reset request (sent once), and the CONTROL frames falling silent.
+  void set_estop(bool pressed) { estop_ = pressed; }
+  void request_reset() { reset_pending_ = true; }
+  void set_control_silent(bool s) { control_silent_ = s; }
 
  private:
   void on_sync();
@@ -82,6 +88,10 @@ class Station1P {
   std::uint64_t seq_count_ = 0, reflections_ = 0;
   double last_reflection_N_ = 0, peak_force_N_ = 0;
   bool master_silent_ = false, brake_ = false;
+  bool estop_ = false, reset_pending_ = false, control_silent_ = false;
+  bool quick_stop_latched_ = false;
+  double quick_stop_hold_m_ = 0;
+  std::uint8_t control_seq_ = 0;
   double ft_offset_N_ = 0;
 };
 

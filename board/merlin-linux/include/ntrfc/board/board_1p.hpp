@@ -14,7 +14,12 @@
 //                 stop to the amplifiers, then kFault
 //   kStopping     quick stop held for a few ticks, then disable and NMT stop
 //   kStopped      done (clean)
-//   kFault        the amplifiers' fault (or the bring-up's): quick stop held, then shut down
+//   kFault        the amplifiers' fault (or the bring-up's): quick stop held, then shut down.
+//                 With station control (master.station_control) a supervisor stop (a fault or
+//                 the emergency stop) holds the quick stop instead and waits for the operator's
+//                 reset: the supervisor refuses it while the cause is present; accepted, the
+//                 drives' faults are reset and the board goes through kEnabling again (armed
+//                 at the measured position: no jump)
 #pragma once
 
 #include <array>
@@ -86,6 +91,9 @@ class Board1P {
   double mean_F_M(int window) const;
   std::uint64_t held_steps() const { return held_steps_; }
   const hal::Cia402ServoAmps<Scalar, 1>& amps() const { return amps_; }
+  /// Station control: resets accepted and refused (the cause was still present).
+  std::uint32_t resets() const { return resets_; }
+  std::uint32_t resets_refused() const { return resets_refused_; }
 
  private:
   void fail(const std::string& why);
@@ -94,6 +102,7 @@ class Board1P {
   void enabling();
   void running();
   hal::DeviceStatus step_supervised();
+  void fault_wait();
   void stopping();
 
   BoardConfig config_;
@@ -111,6 +120,8 @@ class Board1P {
 
   BoardPhase phase_ = BoardPhase::kBringUp;
   bool calibrated_ = false, stop_requested_ = false, shut_down_ = false, overran_ = false;
+  bool resettable_ = false, reset_pending_ = false;
+  std::uint32_t resets_seen_ = 0, resets_ = 0, resets_refused_ = 0;
   std::uint64_t stop_tick_ = 0;
   int phase_ticks_ = 0;
   std::string fault_reason_;

@@ -69,6 +69,10 @@ struct BoardConfig {
   int master_timeout_ms = 20;
   int master_axis = 0;              ///< the master axis a 1-axis model reads
   bool master_reflect = true;       ///< send force reflection frames
+  /// The station's CONTROL frames (base+3) carry the emergency stop and the reset request; a
+  /// supervisor stop then waits for a reset instead of shutting down. Optional, default off.
+  bool master_station_control = false;
+  int master_control_timeout_ms = 100;  ///< CONTROL frames silent this long: emergency stop
 
   // [supervisor] (firmware/include/ntrfc/supervisor.hpp)
   double contact_force_max = 30;      ///< N: protective stop above
