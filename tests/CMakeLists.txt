@@ -20,14 +20,16 @@ ntrfc_test(test_firmware
   firmware/test_fixed.cpp
   firmware/test_fixed_6dof.cpp
   firmware/test_supervisor.cpp)
+ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
 
 ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware). Debian
-# ships KDL for the build machine only: not in cross builds.
-if(NTRFC_HOST_TOOLS)
+# ships KDL for the build machine only: not in cross builds; not under the sanitizers either (the
+# same kinematics run there through the controller suites; this one is a slow build for them).
+if(NTRFC_HOST_TOOLS AND NOT NTRFC_SANITIZE)
   find_package(orocos_kdl REQUIRED)
   ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp firmware/test_controller_6dof.cpp)
   target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
@@ -114,4 +116,10 @@ endif()
 if(NOT CMAKE_CROSSCOMPILING)
   ntrfc_test(test_sim_6dof host-sim/test_sim_6dof.cpp)
   target_link_libraries(test_sim_6dof PRIVATE ntrfc_sim6)
+  # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
+  ntrfc_test(test_fault_injection_6dof host-sim/test_fault_injection_6dof.cpp)
+  target_link_libraries(test_fault_injection_6dof PRIVATE ntrfc_sim6)
+  # Every field of every config and scenario file refuses bad values in one line (issue 7).
+  ntrfc_test(test_every_field host-sim/test_every_field.cpp)
+  target_link_libraries(test_every_field PRIVATE ntrfc_sim6 tomlplusplus::tomlplusplus)
 endif()

@@ -20,9 +20,9 @@ expect() {  # expect STATUS PATTERN -- COMMAND...
     echo "PASS: $(cat "$work/err")"
   fi
 }
-expect 2 "$config: ntrfc.k_F: must be in \[-1000, 0\] (got 0.5)" -- "$board" "$config" --ntrfc.k_F=0.5 --log.candump="$work/bus.log"
-expect 2 "$config: joint\[0\].node: must be in \[1, 127\] (got 200)" -- "$board" "$config" --joint[0].node=200 --log.candump="$work/bus.log"
-expect 2 "$config: board.rt_priority: must be an integer" -- "$board" "$config" --board.rt_priority=high --log.candump="$work/bus.log"
+expect 2 "command line (--ntrfc.k_F): ntrfc.k_F: must be in \[-1000, 0\] (got 0.5)" -- "$board" "$config" --ntrfc.k_F=0.5 --log.candump="$work/bus.log"
+expect 2 "command line (--joint\[0\].node): joint\[0\].node: must be in \[1, 127\] (got 200)" -- "$board" "$config" --joint[0].node=200 --log.candump="$work/bus.log"
+expect 2 "command line (--board.rt_priority): board.rt_priority: must be an integer" -- "$board" "$config" --board.rt_priority=high --log.candump="$work/bus.log"
 expect 2 "$work/missing.toml: cannot read the file: No such file" -- "$board" "$work/missing.toml"
 expect 2 "usage: ntrfc-board" -- "$board"
 expect 2 "ntrfc-sim: --idle-timeout: must be a number of seconds > 0" -- "$sim" --board "$config" --scenario "$scenario" --idle-timeout -1
