@@ -33,6 +33,15 @@ if(NTRFC_SANITIZE)
   add_compile_definitions(NTRFC_SANITIZE=1)
 endif()
 
+# The few translation units that instantiate most of Eigen (measured from .ninja_log: 2-4 min each
+# under the sanitizers at -O1) are compiled at -O0 in the sanitizer build: the same checks, a
+# third of the compile time, their tests still run in seconds.
+function(ntrfc_sanitizer_o0)
+  if(NTRFC_SANITIZE)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -O0)
+  endif()
+endfunction()
+
 # libFuzzer harnesses of the decoders and loaders (tests/fuzz, preset fuzz): clang only, every
 # translation unit instrumented for the fuzzer and under ASan + UBSan.
 option(NTRFC_FUZZ "Build the libFuzzer harnesses (clang; with NTRFC_BUILD_HOST off)" OFF)

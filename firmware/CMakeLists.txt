@@ -12,5 +12,6 @@ set(NTRFC_FIRMWARE_FLAGS
     CACHE INTERNAL "compile flags of firmware translation units")
 
 add_library(ntrfc_firmware_instances STATIC src/instantiate.cpp)
+ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/instantiate.cpp)
 target_link_libraries(ntrfc_firmware_instances PUBLIC ntrfc_firmware)
 target_compile_options(ntrfc_firmware_instances PRIVATE ${NTRFC_FIRMWARE_FLAGS})

@@ -10,6 +10,7 @@ add_library(ntrfc_sim STATIC
   src/station_1p.cpp
   src/toml_overrides.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
+ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp)
 target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::board_linux Eigen3::Eigen
                       PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
@@ -37,6 +38,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     src/run_6dof.cpp
     src/scenario_6dof.cpp)
   target_include_directories(ntrfc_sim6 PUBLIC include)
+  ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/run_6dof.cpp)
   target_include_directories(ntrfc_sim6 SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
   target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY} PRIVATE tomlplusplus::tomlplusplus)
   target_compile_options(ntrfc_sim6 PRIVATE -Wall -Wextra -Wshadow)

@@ -1,5 +1,5 @@
 # The cross builds, tested from the host's own test run. Each cross preset (CMakePresets.json:
-# cortex-m4f, cortex-m7, cortex-m3, aarch64) is configured once and built by a target of the host
+# cortex-m4f, cortex-m3; cortex-m7 and aarch64 when turned on below) is configured once and built by a target of the host
 # build, in its preset's directory (build/<preset>), and one host test runs that build's ctest:
 # the Cortex-M images under qemu-system-arm, the aarch64 GoogleTest suites under qemu-user.
 # Not in the sanitizer build (one run of them is enough).
@@ -8,6 +8,13 @@ option(NTRFC_CROSS "Build the cross presets with the host build and run their te
 # for another instruction set) is kept out of the default run to hold CI well under 30 minutes;
 # run it with `tools/ntrfc build aarch64 && ctest --preset aarch64`, or turn this on.
 option(NTRFC_CROSS_AARCH64 "Also build the aarch64 preset with the host build and run its suites under qemu-user" OFF)
+# The Cortex-M7 build differs from the M4F's in -mcpu and the FPU (fpv5-d16): the same sources for
+# the same instruction set, about 3 minutes more. Out of the default run for CI time, like aarch64.
+option(NTRFC_CROSS_M7 "Also build the cortex-m7 preset with the host build and run its images under qemu" OFF)
+
+if(NTRFC_SANITIZE)
+  return()  # one run of the cross checks is enough (the host build's)
+endif()
 
 # The recorded 6-dof self-test of the Cortex-M images: its generator, and a test that the
 # committed header is what the generator writes today.
@@ -20,10 +27,13 @@ add_test(NAME cm_step6_vectors_current
                  $<TARGET_FILE:gen_step6_vectors> ${CMAKE_CURRENT_BINARY_DIR}/step6_vectors.hpp
                  ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors/step6_vectors.hpp)
 
-if(NOT NTRFC_CROSS OR NTRFC_SANITIZE)
+if(NOT NTRFC_CROSS)
   return()
 endif()
-set(cross_presets cortex-m4f cortex-m7 cortex-m3)
+set(cross_presets cortex-m4f cortex-m3)
+if(NTRFC_CROSS_M7)
+  list(APPEND cross_presets cortex-m7)
+endif()
 if(NTRFC_CROSS_AARCH64)
   list(APPEND cross_presets aarch64)
 endif()
