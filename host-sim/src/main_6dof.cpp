@@ -72,6 +72,7 @@ std::string summary_json(const Scenario6& s, const Summary6& r) {
      << ", \"max_rate_step_rad_s\": " << json_number(r.max_rate_step_rad_s) << ", \"min_sigma\": " << json_number(r.min_sigma)
      << ", \"min_q5_abs_deg\": " << json_number(r.min_q5_abs_rad * 180 / 3.14159265358979323846)
      << ", \"any_nan\": " << (r.any_nan ? "true" : "false") << ", \"held_ticks\": " << r.held_ticks
+     << ", \"supervisor_state\": \"" << r.supervisor_state << "\", \"supervisor_reason\": \"" << r.supervisor_reason << "\""
      << ", \"amp_fault\": " << (r.amp_fault ? "true" : "false") << ", \"amp_fault_joint\": " << r.amp_fault_joint
      << ", \"worst_following_error_deg\": " << json_number(r.worst_following_error_rad * 180 / 3.14159265358979323846)
      << ", \"wall_s\": " << json_number(r.wall_s) << ", \"real_time_factor\": " << json_number(r.real_time_factor) << "}";
@@ -81,8 +82,10 @@ std::string summary_json(const Scenario6& s, const Summary6& r) {
 std::string summary_text(const Scenario6& s, const Summary6& r) {
   std::ostringstream os;
   char b[256];
-  os << s.source << ": " << r.ticks << " ticks, " << (r.ok ? "ok" : "FAILED")
-     << (r.amp_fault ? " (amplifier following-error fault)" : "") << (r.any_nan ? " (NaN)" : "") << "\n";
+  const bool stopped = r.supervisor_state == "fault" || r.supervisor_state == "emergency stop";
+  os << s.source << ": " << r.ticks << " ticks, " << (r.ok ? "ok" : stopped ? "stopped by the supervisor" : "FAILED")
+     << (stopped ? " (" + r.supervisor_reason + ")" : std::string()) << (r.amp_fault ? " (amplifier following-error fault)" : "")
+     << (r.any_nan ? " (NaN)" : "") << "\n";
   os << "  axis   F_ss (lbf)   theory (lbf)   error    peak-to-peak (lbf)\n";
   const char* ax = "XYZ";
   for (int i = 0; i < 3; ++i) {
@@ -165,7 +168,9 @@ int paper(const std::string& dir, const std::string& out) {
       std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
       return kExitIo;
     }
-    if (!m.ok) status = kExitRunFailed;
+    if (m.any_nan) status = kExitRunFailed;  // a protective stop is an outcome, reported below
+    const bool stopped = m.supervisor_state == "fault" || m.supervisor_state == "emergency stop";
+    const std::string stop = stopped ? " [stopped: " + m.supervisor_reason + "]" : "";
     if (l.scenario.environment == Environment6::kCorner) {
       for (int a = 0; a < 3; ++a) {
         const size_t k = static_cast<size_t>(a);
@@ -176,9 +181,9 @@ int paper(const std::string& dir, const std::string& out) {
                     m.F_theory_N[k] / kNewtonPerLbf, m.F_ss_N[k] / kNewtonPerLbf, m.F_err_pct[k], m.real_time_factor);
       }
     } else if (l.scenario.environment == Environment6::kHole) {
-      std::printf("%-58s depth %.2f of %.2f mm (%s), peak |f| %.1f N, |m| %.2f N m %7.0f\n", r.what, 1e3 * m.depth_final_m,
+      std::printf("%-58s depth %.2f of %.2f mm (%s), peak |f| %.1f N, |m| %.2f N m%s %7.0f\n", r.what, 1e3 * m.depth_final_m,
                   1e3 * l.scenario.hole_depth_m, m.inserted ? "inserted" : "binds", m.max_force_N, m.max_moment_Nm,
-                  m.real_time_factor);
+                  stop.c_str(), m.real_time_factor);
     } else {
       std::printf("%-58s min |q5| %.3f deg, final q5 %.1f deg, max rate %.3f rad/s, max step %.4f rad/s %7.0f\n", r.what,
                   m.min_q5_abs_rad * 57.29577951, m.q_final_rad[4] * 57.29577951, m.max_joint_rate_rad_s,
