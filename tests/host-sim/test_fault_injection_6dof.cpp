@@ -5,8 +5,8 @@
 //   - the contact force (MuJoCo's, on the peg) below 1.1 x supervisor.contact_force_max_N;
 //   - the quick stop reaches the amplifiers within two control periods of detection;
 //   - no motion after the stop: theta_C and the amplifiers' target constant until reset;
-//   - a master that falls silent makes the command reach zero within the timeout and the ramp,
-//     and the arm holds (no stop).
+//   - a master that falls silent (or a bus that goes error-passive) makes the command reach zero
+//     within the timeout and the ramp, and the arm holds (no stop).
 // The table (fault, runs, violations, worst detection and stop, worst force) is printed and kept
 // in docs/supervisor.md. After the campaign, a reset is refused while the cause is present and
 // accepted once it is gone, and motion resumes.
@@ -138,7 +138,11 @@ std::vector<Fault> faults() {
       {"deadline overruns", {}, [](SimFaults6& x) { x.overrun = true; }, true},
       {"emergency stop", {}, [](SimFaults6& x) { x.estop = true; }, true},
       {"contact force limit (60 N, met at contact)", {"supervisor.contact_force_max_N=60"}, [](SimFaults6&) {}, true, true, true, true},
+      {"servo unexpected CiA 402 state", {}, [](SimFaults6& x) { x.servo_unexpected_state = true; }, true},
+      {"encoder glitch: joint 5 beyond its limit", {}, [](SimFaults6& x) { x.encoder_offset_rad = 2.0; }, true},
+      {"encoder glitch: joint 1 speed x 1000", {}, [](SimFaults6& x) { x.velocity_gain = 1000; }, true, true, false},
       {"master link loss (holding)", {}, [](SimFaults6& x) { x.master_silent = true; }, false},
+      {"CAN error-passive (holding)", {}, [](SimFaults6& x) { x.can_error_passive = true; }, false},
   };
 }
 

@@ -30,6 +30,10 @@ struct SimFaults6 {
   bool servo_heartbeat_lost = false;
   bool servo_emcy = false;
   bool servo_bus_off = false;
+  bool servo_unexpected_state = false;  ///< a drive leaves operation enabled by itself
+  bool can_error_passive = false;       ///< the bus degrades (recoverable: holding)
+  double encoder_offset_rad = 0;        ///< added to joint 5's reading (a glitch beyond its limit)
+  double velocity_gain = 1;             ///< joint 1's velocity reading multiplied (a glitch)
   int brake_joint = -1;              ///< a seized joint (following error in motion)
   bool overrun = false;              ///< every tick misses its deadline
   bool estop = false;                ///< the emergency-stop input
@@ -148,6 +152,8 @@ class Lab6 {
     last_F_S_ = in.F_S;
     hal::JointState<S, 6> st;
     const hal::DeviceStatus js = amps_.read_state(st);
+    st.theta_A(4) += static_cast<S>(faults.encoder_offset_rad);
+    st.thetadot_A(0) *= static_cast<S>(faults.velocity_gain);
     in.theta_A = st.theta_A;
     in.thetadot_A = st.thetadot_A;
     if (faults.brake_joint >= 0 && !braked_) {
@@ -167,8 +173,10 @@ class Lab6 {
     si.servo = faults.servo_heartbeat_lost ? ServoCondition::kHeartbeatLost
                : faults.servo_emcy         ? ServoCondition::kEmcy
                : faults.servo_bus_off      ? ServoCondition::kBusOff
+               : faults.servo_unexpected_state ? ServoCondition::kUnexpectedState
                : js != hal::DeviceStatus::kOk ? ServoCondition::kOtherFault
                                               : ServoCondition::kOk;
+    si.bus = faults.can_error_passive ? BusCondition::kErrorPassive : BusCondition::kErrorActive;
     si.overran = faults.overrun;
     si.estop = faults.estop;
     in.xdot_C = sup_.update(si);
