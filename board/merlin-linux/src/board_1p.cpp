@@ -1,5 +1,7 @@
 #include "ntrfc/board/board_1p.hpp"
 
+#include "ntrfc/hal/supervisor_inputs.hpp"
+
 #include <cmath>
 
 namespace ntrfc::board {
@@ -88,10 +90,6 @@ ServoCondition servo_condition_of(const hal::ServoAmplifiers<double, 1>& a) {
     case hal::ServoFault::kBusOff: return ServoCondition::kBusOff;
     default: return ServoCondition::kOtherFault;
   }
-}
-
-LinkStatus link_of(hal::DeviceStatus s) {
-  return s == hal::DeviceStatus::kOk ? LinkStatus::kOk : s == hal::DeviceStatus::kStale ? LinkStatus::kStale : LinkStatus::kFault;
 }
 
 }  // namespace
@@ -239,15 +237,7 @@ hal::DeviceStatus Board1P::step_supervised() {
   in.theta_A = st.theta_A;
   in.thetadot_A = st.thetadot_A;
 
-  Sup::Inputs si;
-  si.xdot_C = in.xdot_C;
-  si.F_S = in.F_S;
-  si.F_M = out_.F_M;
-  si.theta_A = st.theta_A;
-  si.thetadot_A = st.thetadot_A;
-  si.theta_C = out_.theta_C;
-  si.master = link_of(ms);
-  si.ft = link_of(fs);
+  Sup::Inputs si = hal::supervisor_inputs(in, out_, ms, fs);
   si.servo = servo_condition_of(amps_);
   const hal::CanBusState bus = buses_.amps.state();
   si.bus = bus == hal::CanBusState::kBusOff ? BusCondition::kBusOff

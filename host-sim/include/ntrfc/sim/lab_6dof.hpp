@@ -14,6 +14,7 @@
 #include <string>
 
 #include "ntrfc/controller.hpp"
+#include "ntrfc/hal/supervisor_inputs.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 #include "ntrfc/sim/devices_6dof.hpp"
 #include "ntrfc/supervisor.hpp"
@@ -161,15 +162,7 @@ class Lab6 {
       braked_ = true;
     }
 
-    typename Sup::Inputs si;
-    si.xdot_C = in.xdot_C;
-    si.F_S = in.F_S;
-    si.F_M = out_.F_M;
-    si.theta_A = st.theta_A;
-    si.thetadot_A = st.thetadot_A;
-    si.theta_C = out_.theta_C;
-    si.master = ms == hal::DeviceStatus::kOk ? LinkStatus::kOk : ms == hal::DeviceStatus::kStale ? LinkStatus::kStale : LinkStatus::kFault;
-    si.ft = fs == hal::DeviceStatus::kOk ? LinkStatus::kOk : fs == hal::DeviceStatus::kStale ? LinkStatus::kStale : LinkStatus::kFault;
+    typename Sup::Inputs si = hal::supervisor_inputs(in, out_, ms, fs);
     si.servo = faults.servo_heartbeat_lost ? ServoCondition::kHeartbeatLost
                : faults.servo_emcy         ? ServoCondition::kEmcy
                : faults.servo_bus_off      ? ServoCondition::kBusOff
