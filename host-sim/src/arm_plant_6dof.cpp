@@ -107,21 +107,25 @@ void environment(std::ostringstream& x, const Scenario6& s) {
 
 }  // namespace
 
-SerialChainConfig<double, 6> lab_kinematics(const Scenario6& s) {
-  SerialChainConfig<double, 6> c;
-  c.chain = merlin_mr6500<double>();
-  c.T_F_S = Transform<double>();
-  c.T_F_T = tool_in_flange(s);
+template <class S>
+SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s) {
+  SerialChainConfig<S, 6> c;
+  c.chain = merlin_mr6500<S>();
+  const Transform<double> T_F_T = tool_in_flange(s);
+  c.T_F_T.R = T_F_T.R.cast<S>();
+  c.T_F_T.p = T_F_T.p.cast<S>();
   c.mrf = MrfAttachment::kTool;
   if (s.payload_compensation) {
     const double m = s.holder_mass_kg + s.peg_mass_kg;
-    c.payload_mass_kg = m;
-    c.payload_com_S = (s.holder_mass_kg * holder_com_S(s) + s.peg_mass_kg * peg_com_S(s)) / m;
+    c.payload_mass_kg = static_cast<S>(m);
+    c.payload_com_S = ((s.holder_mass_kg * holder_com_S(s) + s.peg_mass_kg * peg_com_S(s)) / m).cast<S>();
   }
-  c.resolved_rate.sigma_threshold = s.sigma_threshold;
-  c.resolved_rate.lambda_max = s.lambda_max;
+  c.resolved_rate.sigma_threshold = static_cast<S>(s.sigma_threshold);
+  c.resolved_rate.lambda_max = static_cast<S>(s.lambda_max);
   return c;
 }
+template SerialChainConfig<double, 6> lab_kinematics<double>(const Scenario6&);
+template SerialChainConfig<float, 6> lab_kinematics<float>(const Scenario6&);
 
 std::string lab_mjcf(const Scenario6& s) {
   const ChainModel<double, 6> chain = merlin_mr6500<double>();
@@ -243,14 +247,9 @@ std::string ArmPlant6::load(const Scenario6& s) {
   rng_.seed(s.seed);
 
   // The peg settles on its spring under its weight before anything runs.
-  const int spring_dof = m_->jnt_dofadr[mj_name2id(m_, mjOBJ_JOINT, "spring")];
   mj_forward(m_, d_);
-  {
-    const Vec3<double> axis = peg_axis_B();
-    const double g_along = -9.80665 * axis.z() * s.peg_mass_kg;  // weight along the peg's +X
-    d_->qpos[spring_qadr_] = std::clamp(g_along / s.spring_N_per_m, -s.spring_travel_m, s.spring_travel_m);
-    (void)spring_dof;
-  }
+  const double g_along = -9.80665 * peg_axis_B().z() * s.peg_mass_kg;  // weight along the peg's +X
+  d_->qpos[spring_qadr_] = std::clamp(g_along / s.spring_N_per_m, -s.spring_travel_m, s.spring_travel_m);
   mj_forward(m_, d_);
 
   // The amps have been holding the arm: targets at the start pose, the integrators holding
@@ -358,14 +357,12 @@ void ArmPlant6::amps_torque(double* tau) {
 
 void ArmPlant6::step() {
   mju_zero(d_->qfrc_applied, m_->nv);
-  if (amps_enabled_) {
-    if (s_.servo_mode == ServoMode::kCsp || amps_hold_) {
-      amps_torque(d_->qfrc_applied);
-    } else {
-      for (int i = 0; i < 6; ++i) {
-        const size_t k = static_cast<size_t>(i);
-        d_->qfrc_applied[dadr_[k]] = std::clamp(effort_(i), -s_.torque_limit_Nm[k], s_.torque_limit_Nm[k]);
-      }
+  if (s_.servo_mode == ServoMode::kCsp || amps_hold_) {
+    amps_torque(d_->qfrc_applied);
+  } else {
+    for (int i = 0; i < 6; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      d_->qfrc_applied[dadr_[k]] = std::clamp(effort_(i), -s_.torque_limit_Nm[k], s_.torque_limit_Nm[k]);
     }
   }
   mj_step(m_, d_);
@@ -436,7 +433,5 @@ double ArmPlant6::contact_normal_N() const {
   }
   return worst;
 }
-
-int ArmPlant6::contacts() const { return d_->ncon; }
 
 }  // namespace ntrfc::sim

@@ -18,44 +18,12 @@
 
 #include <gtest/gtest.h>
 
-#include "ntrfc/board/board_1p.hpp"
-#include "ntrfc/hal/can/virtual_bus.hpp"
-#include "ntrfc/sim/station_1p.hpp"
+#include "lab_1p.hpp"
 
 namespace {
 
 using namespace ntrfc;
-using Bus = hal::VirtualCanBus<1024, 8, 8>;
-
-const std::string kConfig = std::string(NTRFC_SOURCE_DIR) + "/board/merlin-linux/config/1p_vcan.toml";
-const std::string kScenario = std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml";
-
-struct Lab {
-  board::BoardConfig cfg;
-  sim::Scenario1P scenario;
-  Bus bus;
-  Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
-  std::unique_ptr<board::Board1P> board;
-  std::unique_ptr<sim::Station1P> station;
-
-  explicit Lab(const std::vector<std::string>& overrides) {
-    auto bl = board::load_board_config(kConfig, overrides);
-    EXPECT_TRUE(bl.ok) << bl.error;
-    cfg = bl.config;
-    scenario = sim::load_scenario_1p(kScenario, {}).scenario;
-    for (Bus::Endpoint* e : {&b_amps, &b_ft, &b_master, &s_drive, &s_ft, &s_master}) bus.attach(*e);
-    auto set = [](Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
-    set(b_amps, board::amp_filters(cfg));
-    set(b_ft, board::ft_filters(cfg));
-    set(b_master, board::master_filters(cfg));
-    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master});
-    station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
-  }
-  void tick() {
-    board->tick();
-    station->poll();
-  }
-};
+using Lab = test::Lab1P;
 
 struct Fault {
   const char* name;

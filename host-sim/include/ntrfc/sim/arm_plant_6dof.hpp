@@ -27,7 +27,9 @@ using Q6 = Joints<double, 6>;
 /// The controller's view of the laboratory, derived from the scenario: the chain, the sensor and
 /// tool frames and the payload (holder + peg) outboard of the sensor. A board reads the same
 /// from its configuration.
-SerialChainConfig<double, 6> lab_kinematics(const Scenario6& s);
+/// In the controller's scalar (double or float).
+template <class S = double>
+SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s);
 
 /// The MJCF text of the laboratory (arm, sensor, tool, environment) for a scenario.
 std::string lab_mjcf(const Scenario6& s);
@@ -84,7 +86,6 @@ class ArmPlant6 {
   void set_brake(int j, bool on);
   /// The sum of the contact forces on the peg, in the base frame (N).
   Vec3<double> contact_force_B() const;
-  void set_amps_enabled(bool on) { amps_enabled_ = on; }
 
   /// The tool point (peg tip centre) and the peg's axis in the base frame, from the simulation.
   Vec3<double> peg_tip_B() const;
@@ -95,7 +96,6 @@ class ArmPlant6 {
   double spring_deflection_m() const;
   /// Largest normal force of any single contact of the peg now, N.
   double contact_normal_N() const;
-  int contacts() const;
 
   const mjModel_* model() const { return m_; }
   mjData_* data() { return d_; }
@@ -107,7 +107,6 @@ class ArmPlant6 {
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
   CspAmps amps_;
-  bool amps_enabled_ = true;
   bool amps_hold_ = false;  ///< torque mode after a quick stop: the drives' own position loop holds
   Q6 effort_ = Q6::Zero();
   std::array<int, 6> qadr_{}, dadr_{};

@@ -15,6 +15,18 @@ struct SimClock {
   double t_s = 0.0;
 };
 
+/// One axis of the operator's script: 0 until start, ramped to `rate` over ramp_s, held for
+/// hold_s (0: until the end), ramped back to 0.
+inline double rate_profile(double rate, double start_s, double ramp_s, double hold_s, double t_s) {
+  if (t_s < start_s) return 0.0;
+  const double up = ramp_s > 0 ? std::min(1.0, (t_s - start_s) / ramp_s) : 1.0;
+  if (hold_s <= 0) return rate * up;
+  const double t_down = start_s + ramp_s + hold_s;
+  if (t_s < t_down) return rate * up;
+  const double down = ramp_s > 0 ? std::max(0.0, 1.0 - (t_s - t_down) / ramp_s) : 0.0;
+  return rate * down;
+}
+
 /// The operator's rate command: 0 until start_time, then ramped linearly to `rate` over
 /// `ramp_time` (a step if ramp_time is 0), then held.
 struct RateProfile {
@@ -22,11 +34,7 @@ struct RateProfile {
   double ramp_time_s = 1.0;
   double start_time_s = 0.0;
 
-  double at(double t_s) const {
-    if (t_s < start_time_s) return 0.0;
-    if (ramp_time_s <= 0.0) return rate_mps;
-    return rate_mps * std::min(1.0, (t_s - start_time_s) / ramp_time_s);
-  }
+  double at(double t_s) const { return rate_profile(rate_mps, start_time_s, ramp_time_s, 0.0, t_s); }
 };
 
 template <class Scalar>

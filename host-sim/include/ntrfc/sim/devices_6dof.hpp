@@ -6,20 +6,9 @@
 
 #include "ntrfc/hal/devices.hpp"
 #include "ntrfc/sim/arm_plant_6dof.hpp"
+#include "ntrfc/sim/devices_1p.hpp"  // rate_profile
 
 namespace ntrfc::sim {
-
-/// One axis of the operator's script: 0 until start, ramped to `rate` over ramp_s, held for
-/// hold_s (0: until the end), ramped back to 0.
-inline double rate_profile(double rate, double start_s, double ramp_s, double hold_s, double t_s) {
-  if (t_s < start_s) return 0.0;
-  const double up = ramp_s > 0 ? std::min(1.0, (t_s - start_s) / ramp_s) : 1.0;
-  if (hold_s <= 0) return rate * up;
-  const double t_down = start_s + ramp_s + hold_s;
-  if (t_s < t_down) return rate * up;
-  const double down = ramp_s > 0 ? std::max(0.0, 1.0 - (t_s - t_down) / ramp_s) : 0.0;
-  return rate * down;
-}
 
 /// The operator's intent: the twist in {M} the script asks for at t.
 inline Vec<double, 6> scripted_twist(const Scenario6& s, double t_s) {

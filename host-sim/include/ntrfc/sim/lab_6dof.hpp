@@ -41,34 +41,6 @@ struct SimFaults6 {
 };
 
 template <class S>
-SerialChainConfig<S, 6> cast_chain_config(const SerialChainConfig<double, 6>& c) {
-  SerialChainConfig<S, 6> o;
-  for (int i = 0; i < 6; ++i) {
-    const auto& j = c.chain.joints[static_cast<size_t>(i)];
-    auto& k = o.chain.joints[static_cast<size_t>(i)];
-    k.origin.R = j.origin.R.template cast<S>();
-    k.origin.p = j.origin.p.template cast<S>();
-    k.axis = j.axis.template cast<S>();
-    k.type = j.type;
-    k.lower = static_cast<S>(j.lower);
-    k.upper = static_cast<S>(j.upper);
-  }
-  o.chain.T_last_F.R = c.chain.T_last_F.R.template cast<S>();
-  o.chain.T_last_F.p = c.chain.T_last_F.p.template cast<S>();
-  o.T_F_S.R = c.T_F_S.R.template cast<S>();
-  o.T_F_S.p = c.T_F_S.p.template cast<S>();
-  o.T_F_T.R = c.T_F_T.R.template cast<S>();
-  o.T_F_T.p = c.T_F_T.p.template cast<S>();
-  o.mrf = c.mrf;
-  o.gravity_B = c.gravity_B.template cast<S>();
-  o.payload_mass_kg = static_cast<S>(c.payload_mass_kg);
-  o.payload_com_S = c.payload_com_S.template cast<S>();
-  o.resolved_rate.sigma_threshold = static_cast<S>(c.resolved_rate.sigma_threshold);
-  o.resolved_rate.lambda_max = static_cast<S>(c.resolved_rate.lambda_max);
-  return o;
-}
-
-template <class S>
 class Lab6 {
  public:
   using Kin = SerialChainKinematics<S, 6>;
@@ -78,8 +50,8 @@ class Lab6 {
   explicit Lab6(const Scenario6& s) : s_(s), master_(s_), ft_(plant_), amps_(plant_, s.servo_mode) {
     error_ = plant_.load(s_);
     if (!error_.empty()) return;
-    const SerialChainConfig<double, 6> kin = lab_kinematics(s_);
-    ctl_ = std::make_unique<Controller>(Kin(cast_chain_config<S>(kin)));
+    const SerialChainConfig<S, 6> kin = lab_kinematics<S>(s_);
+    ctl_ = std::make_unique<Controller>(Kin(kin));
     typename Controller::Params p;
     p.dt_s = static_cast<S>(s_.dt_s());
     for (int i = 0; i < 3; ++i) {
@@ -95,8 +67,8 @@ class Lab6 {
       const size_t k = static_cast<size_t>(i);
       p.servo.kP(i) = static_cast<S>(s_.kP_Nm_per_rad[k]);
       p.servo.kD(i) = static_cast<S>(s_.kD_Nms_per_rad[k]);
-      p.theta_min(i) = lim.theta_min(i) = static_cast<S>(kin.chain.joints[k].lower);
-      p.theta_max(i) = lim.theta_max(i) = static_cast<S>(kin.chain.joints[k].upper);
+      p.theta_min(i) = lim.theta_min(i) = kin.chain.joints[k].lower;
+      p.theta_max(i) = lim.theta_max(i) = kin.chain.joints[k].upper;
       p.thetadot_max(i) = lim.thetadot_max(i) = static_cast<S>(s_.velocity_limit_rad_s[k]);
       lim.following_error_max(i) = static_cast<S>(s_.sup_following_error_deg * 3.14159265358979323846 / 180.0);
       lim.ft_range(i) = static_cast<S>(i < 3 ? s_.ft_range_N : s_.ft_range_Nm);

@@ -1,0 +1,59 @@
+// The 1P laboratory the board tests share: ntrfc-board's runtime (Board1P) against host-sim's
+// Station1P on one in-process bus, each on its own filtered endpoints, as on vcan0, in lock-step.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/sim/station_1p.hpp"
+
+namespace ntrfc::test {
+
+using Bus = hal::VirtualCanBus<1024, 8, 8>;
+
+inline const std::string kBoardConfig1P = std::string(NTRFC_SOURCE_DIR) + "/board/merlin-linux/config/1p_vcan.toml";
+inline const std::string kScenario1P = std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml";
+
+struct Lab1P {
+  board::BoardConfig cfg;
+  sim::Scenario1P scenario;
+  Bus bus;
+  Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
+  std::unique_ptr<board::Board1P> board;
+  std::unique_ptr<sim::Station1P> station;
+
+  explicit Lab1P(const std::vector<std::string>& board_overrides = {}) {
+    auto bl = board::load_board_config(kBoardConfig1P, board_overrides);
+    EXPECT_TRUE(bl.ok) << bl.error;
+    cfg = bl.config;
+    auto sl = sim::load_scenario_1p(kScenario1P, {});
+    EXPECT_TRUE(sl.ok) << sl.error;
+    scenario = sl.scenario;
+    for (Bus::Endpoint* e : {&b_amps, &b_ft, &b_master, &s_drive, &s_ft, &s_master}) bus.attach(*e);
+    auto set = [](Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
+    set(b_amps, board::amp_filters(cfg));
+    set(b_ft, board::ft_filters(cfg));
+    set(b_master, board::master_filters(cfg));
+    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master});
+    station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
+  }
+  void tick() {
+    board->tick();
+    station->poll();
+  }
+  /// Ticks until the board reaches `p` or a fault; the tick count, or -1 after max_ticks.
+  int run_until(board::BoardPhase p, int max_ticks) {
+    for (int k = 0; k < max_ticks; ++k) {
+      tick();
+      if (board->phase() == p || board->phase() == board::BoardPhase::kFault) return k;
+    }
+    return -1;
+  }
+};
+
+}  // namespace ntrfc::test
