@@ -22,7 +22,7 @@ ntrfc_test(test_firmware
   firmware/test_supervisor.cpp)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
 
-ntrfc_test(test_hal hal/test_control_tick.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
+ntrfc_test(test_hal hal/test_board_runtime.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
 
@@ -114,7 +114,7 @@ endif()
 
 # The 6-dof laboratory on MuJoCo (issue 4): desktop builds only.
 if(NOT CMAKE_CROSSCOMPILING)
-  ntrfc_test(test_sim_6dof host-sim/test_sim_6dof.cpp)
+  ntrfc_test(test_sim_6dof host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
   target_link_libraries(test_sim_6dof PRIVATE ntrfc_sim6)
   # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection_6dof host-sim/test_fault_injection_6dof.cpp)

@@ -40,10 +40,14 @@ target_include_directories(ntrfc-cm-selftest PRIVATE vectors ${PROJECT_SOURCE_DI
 ntrfc_cm_image(ntrfc-cm-bench ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
 target_compile_definitions(ntrfc-cm-bench PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}")
-# The fixed-point core's image: the shipped Q11.20 design on its own, as a board would flash it.
+# The fixed-point core's images: the shipped Q11.20 design as the boards would flash it, the 1P
+# board (its step and board tick) and the arm (its step, geometry and solve in float).
 ntrfc_cm_image(ntrfc-cm-bench-q20 ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench-q20 PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
 target_compile_definitions(ntrfc-cm-bench-q20 PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=1)
+ntrfc_cm_image(ntrfc-cm-bench-q20-6dof ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
+target_include_directories(ntrfc-cm-bench-q20-6dof PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_compile_definitions(ntrfc-cm-bench-q20-6dof PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=2)
 ntrfc_cm_image(ntrfc-cm-heap-probe ${NTRFC_CM_FLASH_KIB} src/heap_probe.cpp)
 
 set(m ${NTRFC_CM_QEMU_MACHINE})
@@ -61,8 +65,9 @@ set_tests_properties(cm_eigen_assert_routed PROPERTIES
   PASS_REGULAR_EXPRESSION "FAIL: eigen_assert\\(.*at .*Eigen.*as expected")
 add_test(NAME cm_bench COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench>)
 add_test(NAME cm_bench_q20 COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-q20>)
+add_test(NAME cm_bench_q20_6dof COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-q20-6dof>)
 # No heap: no image links malloc, free, sbrk or operator new ...
-foreach(img ntrfc-cm-selftest ntrfc-cm-bench ntrfc-cm-bench-q20)
+foreach(img ntrfc-cm-selftest ntrfc-cm-bench ntrfc-cm-bench-q20 ntrfc-cm-bench-q20-6dof)
   add_test(NAME cm_no_heap_${img} COMMAND ${check_no_heap} ${CMAKE_NM} $<TARGET_FILE:${img}>)
 endforeach()
 # ... and the check and the trap catch an image that does.
@@ -72,4 +77,4 @@ set_tests_properties(cm_no_heap_check_catches_malloc PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cm_heap_trap COMMAND ${qemu_run} --expect-exit 4 ${m} $<TARGET_FILE:ntrfc-cm-heap-probe>)
 set_tests_properties(cm_heap_trap PROPERTIES PASS_REGULAR_EXPRESSION "FAIL: heap: malloc called.*as expected")
 set_tests_properties(cm_selftest_1p cm_selftest_1p_q20 cm_selftest_6dof cm_hardfault_reports cm_eigen_assert_routed cm_bench
-                     cm_bench_q20 cm_heap_trap PROPERTIES TIMEOUT 120)
+                     cm_bench_q20 cm_bench_q20_6dof cm_heap_trap PROPERTIES TIMEOUT 120)

@@ -307,6 +307,11 @@ void ArmPlant6::release_quick_stop(const Q6& theta) {
   amps_.t_target_s = d_->time;
 }
 
+void ArmPlant6::clear_fault() {
+  amps_.fault = false;
+  amps_.fault_joint = -1;
+}
+
 void ArmPlant6::set_brake(int j, bool on) {
   // An equality constraint holds the joint where it is (its solver, not an inflated inertia, so
   // the contacts' softness does not change).

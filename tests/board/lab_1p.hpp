@@ -27,7 +27,8 @@ struct Lab1P {
   std::unique_ptr<board::Board1P> board;
   std::unique_ptr<sim::Station1P> station;
 
-  explicit Lab1P(const std::vector<std::string>& board_overrides = {}) {
+  /// `faults`: the board's devices wrapped in their fault decorators (fault injection), or none.
+  explicit Lab1P(const std::vector<std::string>& board_overrides = {}, const hal::FaultSwitches* faults = nullptr) {
     auto bl = board::load_board_config(kBoardConfig1P, board_overrides);
     EXPECT_TRUE(bl.ok) << bl.error;
     cfg = bl.config;
@@ -39,11 +40,11 @@ struct Lab1P {
     set(b_amps, board::amp_filters(cfg));
     set(b_ft, board::ft_filters(cfg));
     set(b_master, board::master_filters(cfg));
-    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master});
+    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master}, faults);
     station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
   }
-  void tick() {
-    board->tick();
+  void tick(bool overran = false) {
+    board->tick(overran);
     station->poll();
   }
   /// Ticks until the board reaches `p` or a fault; the tick count, or -1 after max_ticks.

@@ -45,7 +45,8 @@ TEST(Board1P, BringUpEnableContactSteadyForceAndShutdown) {
 
 TEST(Board1P, AnAmplifierFallingSilentDuringBringUpIsAFaultAndTheBoardShutsDown) {
   Lab lab({"servo.response_timeout_ms=50"});
-  // The drive has booted (the board's constructor sent the NMT reset); now it hears nothing more.
+  lab.tick();  // the bring-up's first tick: NMT reset communication, answered by the drive's boot-up
+  // The drive has booted; now it hears nothing more.
   const hal::CanFilter none{0x7FF, 0x7FF};
   lab.s_drive.set_filters(&none, 1);
   const int k = lab.run_until(board::BoardPhase::kFault, 500);

@@ -1,14 +1,14 @@
-// Fault injection on the 1P laboratory through CAN (issue 7): every fault the in-process lab
-// can produce, injected at seeded random times in free motion and in contact, with the
-// invariants checked on every tick:
-//   - theta_C finite and within the joint limits;
-//   - the contact force below 1.1 x supervisor.contact_force_max;
-//   - the stop reaches the drive within two control periods of detection (quick stop: the drive
-//     leaves operation enabled), except on a bus-off, where no frame can be sent;
-//   - no motion after the stop: theta_C constant, the drive never enabled again.
-// The table (fault, runs, violations, worst detection and stopping time, worst force) is printed
-// and kept in docs/supervisor.md. NaN/Inf inputs cannot come over CAN (every field is an
-// integer); they are injected in tests/firmware/test_supervisor.cpp.
+// Fault injection on the 1P board over CAN (ntrfc-board's runtime against host-sim's Station1P
+// on the in-process bus), two campaigns with the invariants checked on every tick:
+//   - the shared campaign (tests/support/fault_campaign.hpp): the HAL's fault decorators around
+//     the board's own devices, the same list the 6-dof laboratory runs;
+//   - the protocol faults: the devices on the other side of the bus misbehave (a drive falls
+//     silent or sends EMCY, the sensor stops answering or freezes, the bus goes off, the station
+//     falls silent), so the board's CANopen, ATI and master-link code must find them itself.
+// The tables (fault, runs, violations, worst detection and stopping time, worst force) are
+// printed and kept in docs/supervisor.md. NaN/Inf inputs cannot come over CAN (every field is an
+// integer); the shared campaign injects them above the decoders, and tests/firmware/test_supervisor.cpp
+// one by one.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/fault_campaign.hpp"
 #include "lab_1p.hpp"
 
 namespace {
@@ -64,7 +65,6 @@ Row campaign(const Fault& f, int runs, std::uint32_t seed) {
     int command_zero_at = -1;
     for (int t = 0; t < inject_at + 1500; ++t) {
       if (t == inject_at) f.inject(lab);
-      if (std::string(f.name) == "deadline overruns") lab.board->set_overran(t >= inject_at);
       lab.tick();
       const double th = lab.board->last().theta_C(0);
       if (!std::isfinite(th) || th < lo - 1e-9 || th > hi + 1e-9) violate("theta_C " + std::to_string(th) + " outside the limits");
@@ -112,13 +112,11 @@ std::vector<Fault> faults() {
       {"F/T saturated", {}, [](Lab& l) { l.station->set_ft_offset_N(5000); }, true},
       {"F/T frozen", {}, [](Lab& l) { l.station->ft_emulator().set_frozen(true); }, true, false, false},
       {"CAN bus-off", {}, [](Lab& l) { l.bus.set_state(hal::CanBusState::kBusOff); }, true, true},
-      {"deadline overruns", {}, [](Lab&) {}, true},
-      {"contact force limit", {"supervisor.contact_force_max=3.5"}, [](Lab&) {}, true},
       {"master link loss (holding)", {}, [](Lab& l) { l.station->set_master_silent(true); }, false},
   };
 }
 
-TEST(FaultInjection1P, EveryFaultInFreeMotionAndInContactKeepsTheInvariants) {
+TEST(FaultInjection1P, ProtocolFaultsInFreeMotionAndInContactKeepTheInvariants) {
   std::printf("\n| fault | runs | violations | stopped | not detected | worst detection (ticks) | worst stop (periods) | worst force (N) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   int total_violations = 0;
@@ -138,6 +136,59 @@ TEST(FaultInjection1P, EveryFaultInFreeMotionAndInContactKeepsTheInvariants) {
     }
   }
   EXPECT_EQ(total_violations, 0);
+}
+
+// The shared campaign on this board: every device behind its decorator.
+class Board1PCampaign final : public test::CampaignLab {
+ public:
+  explicit Board1PCampaign(bool protective_limit)
+      : lab_(protective_limit ? std::vector<std::string>{"supervisor.contact_force_max=3.5"} : std::vector<std::string>{}, &f_) {
+    for (int k = 0; k < 2000 && lab_.board->phase() != board::BoardPhase::kRunning; ++k) lab_.tick();
+    EXPECT_EQ(lab_.board->phase(), board::BoardPhase::kRunning) << lab_.board->fault_reason();
+  }
+  void tick() override { lab_.tick(f_.overrun); }
+  hal::FaultSwitches& faults() override { return f_; }
+  int joints() const override { return 1; }
+  double theta_C(int) const override { return lab_.board->last().theta_C(0); }
+  double lower(int) const override { return lab_.cfg.joints[0].min; }
+  double upper(int) const override { return lab_.cfg.joints[0].max; }
+  double contact_force_N() const override { return std::fabs(lab_.station->plant().contact_force()); }
+  double contact_force_max_N() const override { return lab_.cfg.contact_force_max; }
+  bool stop_motion() const override { return lab_.board->supervisor().stop_motion(); }
+  const char* stop_reason() const override { return to_string(lab_.board->supervisor().last_reason()); }
+  std::uint64_t stop_tick() const override { return lab_.board->stop_tick(); }
+  std::uint64_t ticks() const override { return lab_.board->ticks(); }
+  bool amps_stopped() const override { return !lab_.station->drive().operation_enabled(); }
+  double command_norm() const override { return std::fabs(lab_.board->runtime().last().in.xdot_C(0)); }
+  void seize_joint() override { lab_.station->set_brake(true); }
+  int hold_allowance_ticks() const override {
+    return lab_.cfg.ticks(lab_.cfg.master_timeout_ms) + lab_.cfg.ticks(lab_.cfg.hold_ramp_ms) + 3;
+  }
+
+ private:
+  hal::FaultSwitches f_;
+  Lab lab_;
+};
+
+TEST(FaultInjection1P, TheSharedCampaignKeepsTheInvariants) {
+  test::CampaignTiming timing;
+  timing.free_from = 200;  // 0.2-1.0 s after motion starts (approaching the wall)
+  timing.free_to = 1000;
+  timing.contact_from = 3000;  // 3-6 s: in contact
+  timing.contact_to = 6000;
+  timing.watch_ticks = 1500;
+  timing.seized_watch_ticks = 1500;
+  timing.from_start_ticks = 4000;  // contact at 1.5 s; the 3.5 N limit is met about 1.5 s later
+  std::vector<test::CampaignRow> rows;
+  const int violations = test::run_campaign([](bool limit) { return std::make_unique<Board1PCampaign>(limit); }, timing, 10, 3030, &rows);
+  EXPECT_EQ(violations, 0);
+  const auto faults = test::campaign_faults();
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    // A frozen sensor, a seized joint and a speed glitch are invisible while the arm rests in
+    // contact: found in every free-motion run and in none in contact.
+    const bool motion_only = faults[i].expect_stop && !faults[i].detectable_in_contact;
+    EXPECT_EQ(rows[i].undetected, motion_only ? rows[i].runs / 2 : 0) << faults[i].name;
+  }
 }
 
 }  // namespace

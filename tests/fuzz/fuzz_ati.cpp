@@ -215,8 +215,8 @@ void run_devices(Input& in, std::uint8_t base) {
   AtiForceTorqueSensor<float> sensor_f(sensor_f_bus, base, board_cal);
   SensorCheck<double> check{sensor};
   SensorCheck<float> check_f{sensor_f};
-  sensor.configure();
-  sensor_f.configure();
+  sensor.activate();
+  sensor_f.activate();
 
   // Whether the read can have seen frames that were not the board's answers to this read: a
   // frame of the board's identifiers from the third party, or (after a restart) answers to the

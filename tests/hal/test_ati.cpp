@@ -127,7 +127,7 @@ struct FtRig {
 
 TEST(AtiSensor, ReadsTheWrenchThroughTheCalibration) {
   FtRig r;
-  ASSERT_TRUE(r.sensor.configure());
+  ASSERT_EQ(r.sensor.activate(), ntrfc::hal::Result::kOk);
   W applied;
   applied << 12.5, -7.0, 30.0, 0.8, -1.2, 0.3;
   r.emu.set_wrench(applied);
@@ -141,7 +141,7 @@ TEST(AtiSensor, ReadsTheWrenchThroughTheCalibration) {
 
 TEST(AtiSensor, TareRemovesTheOffsetOnTheHost) {
   FtRig r;
-  r.sensor.configure();
+  r.sensor.activate();
   W offset;
   offset << 300, -200, 150, 80, -60, 40;  // gauge offsets of an unloaded sensor
   r.emu.set_offset(offset);
@@ -160,7 +160,7 @@ TEST(AtiSensor, TareRemovesTheOffsetOnTheHost) {
 
 TEST(AtiSensor, SilenceBecomesStaleAndSaturationAFault) {
   FtRig r;
-  r.sensor.configure();
+  r.sensor.activate();
   W got;
   ASSERT_EQ(r.tick(got), DeviceStatus::kOk);
   r.emu.set_silent(true);
@@ -196,7 +196,7 @@ TEST(AtiSensor, CalibrationIsReadOverTheBusThenUsed) {
   EXPECT_EQ(reader.calibration().counts_per_force, 16u);
   EXPECT_EQ(reader.calibration().counts_per_torque, 1000u);
   r.sensor.set_calibration(reader.calibration());
-  r.sensor.configure();
+  r.sensor.activate();
   W applied;
   applied << 12.5, -7.0, 30.0, 0.8, -1.2, 0.3;
   r.emu.set_wrench(applied);
@@ -219,6 +219,40 @@ TEST(AtiSensor, CalibrationReadOutTimesOutOnASilentBoard) {
   EXPECT_EQ(result, ntrfc::hal::ati::AtiCalibrationReader::Result::kTimeout);
   EXPECT_EQ(ticks, 11);
   EXPECT_EQ(reader.step(), 0);
+}
+
+// The sensor's own lifecycle: configure() reads the calibration over the bus (busy a tick per
+// request) and uses it; on a silent board it fails and says at which step.
+TEST(AtiSensor, ConfigureReadsTheCalibrationAndSaysWhereItFailed) {
+  using ntrfc::hal::Result;
+  {
+    FtRig r;
+    AtiForceTorqueSensor<double> sensor{r.host, 0x0A, ati::Calibration{}, 2, 10};
+    Result res = Result::kBusy;
+    int ticks = 0;
+    for (; ticks < 100 && res == Result::kBusy; ++ticks) {
+      res = sensor.configure();
+      r.emu.poll();
+    }
+    ASSERT_EQ(res, Result::kOk);
+    EXPECT_EQ(ticks, 8);  // the first request, six rows and the counts answered, then done
+    EXPECT_EQ(sensor.calibration().matrix, mini45_like().matrix);
+    EXPECT_EQ(sensor.configure(), Result::kOk);  // configured: nothing more to read
+  }
+  {
+    FtRig r;
+    r.emu.set_silent(true);
+    AtiForceTorqueSensor<double> sensor{r.host, 0x0A, ati::Calibration{}, 2, 10};
+    Result res = Result::kBusy;
+    for (int ticks = 0; ticks < 100 && res == Result::kBusy; ++ticks) {
+      res = sensor.configure();
+      r.emu.poll();
+    }
+    ASSERT_EQ(res, Result::kError);
+    ntrfc::hal::Text why;
+    sensor.describe_error(why);
+    EXPECT_STREQ(why.c_str(), "calibration read-out timed out at step 0");
+  }
 }
 
 // An element the float sensor cannot carry is a bad calibration, as in the board configuration

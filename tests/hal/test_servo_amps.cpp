@@ -62,12 +62,18 @@ struct Rig {
     drives_poll();
     return s;
   }
+  /// A lifecycle call once a tick (the drives answering) until it is no longer busy.
+  Result call_until_done(Result (Amps::*call)(), int max_ticks) {
+    for (int k = 0; k < max_ticks; ++k) {
+      const Result r = (amps.get()->*call)();
+      drives_poll();
+      if (r != Result::kBusy) return r;
+    }
+    return Result::kBusy;
+  }
   void bring_up_and_enable() {
-    amps->bring_up();
-    ASSERT_GE(service_until(ServoPhase::kConfigured, 2000), 0) << to_string(amps->fault());
-    for (int k = 0; k < 5; ++k) service_until(ServoPhase::kIdle, 1);
-    ASSERT_TRUE(amps->enable());
-    ASSERT_GE(service_until(ServoPhase::kEnabled, 100), 0) << to_string(amps->fault());
+    ASSERT_EQ(call_until_done(&Amps::configure, 2000), Result::kOk) << to_string(amps->fault());
+    ASSERT_EQ(call_until_done(&Amps::activate, 100), Result::kOk) << to_string(amps->fault());
   }
   /// Enabled, then one loop tick commanding the measured position.
   void enabled_and_holding(JointState<double, kN>& st, JointCommand<double, kN>& cmd) {
@@ -81,16 +87,21 @@ struct Rig {
 
 TEST(ServoAmps, LifecycleGatesTheControlTick) {
   Rig r;
-  EXPECT_FALSE(r.amps->configure());
-  r.amps->bring_up();
-  r.service_until(ServoPhase::kConfigured, 2000);
-  EXPECT_TRUE(r.amps->configure());
-  EXPECT_FALSE(r.amps->activate());  // communication up, not enabled: no commands
-  for (int k = 0; k < 5; ++k) r.service_until(ServoPhase::kIdle, 1);
-  ASSERT_TRUE(r.amps->enable());
-  r.service_until(ServoPhase::kEnabled, 100);
-  EXPECT_TRUE(r.amps->activate());
-  r.amps->deactivate();
+  EXPECT_EQ(r.amps->phase(), ServoPhase::kIdle);
+  EXPECT_EQ(r.amps->configure(), Result::kBusy);  // the bring-up starts: NMT reset, then boot-up
+  r.drives_poll();
+  ASSERT_EQ(r.call_until_done(&Amps::configure, 2000), Result::kOk);
+  EXPECT_EQ(r.amps->phase(), ServoPhase::kConfigured);
+  for (int i = 0; i < kN; ++i) EXPECT_GE(r.amps->master().tpdo_count(i), 3u) << "configured before the actual position is known";
+  JointCommand<double, kN> cmd;
+  EXPECT_EQ(r.amps->write_command(cmd), DeviceStatus::kFault);  // communication up, not enabled: no commands
+  r.drives_poll();
+  EXPECT_EQ(r.amps->activate(), Result::kBusy);  // the enable sequence takes ticks
+  r.drives_poll();
+  ASSERT_EQ(r.call_until_done(&Amps::activate, 100), Result::kOk);
+  EXPECT_EQ(r.amps->phase(), ServoPhase::kEnabled);
+  for (int i = 0; i < kN; ++i) EXPECT_EQ(r.drive(i).state(), cia402::State::kOperationEnabled);
+  EXPECT_EQ(r.amps->deactivate(), Result::kOk);
   r.service_until(ServoPhase::kIdle, 3);
   for (int i = 0; i < kN; ++i) EXPECT_EQ(r.drive(i).state(), cia402::State::kSwitchOnDisabled);
   EXPECT_EQ(r.amps->phase(), ServoPhase::kConfigured);
@@ -149,8 +160,7 @@ TEST(ServoAmps, QuickStopHoldsUntilEnabledAgain) {
     EXPECT_EQ(r.drive(i).position_counts(), held[static_cast<size_t>(i)]) << i;
   }
   EXPECT_EQ(r.amps->phase(), ServoPhase::kConfigured);
-  ASSERT_TRUE(r.amps->enable());
-  EXPECT_GE(r.service_until(ServoPhase::kEnabled, 100), 0) << to_string(r.amps->fault());
+  ASSERT_EQ(r.call_until_done(&Amps::activate, 100), Result::kOk) << to_string(r.amps->fault());
   for (int i = 0; i < kN; ++i) EXPECT_EQ(r.drive(i).position_counts(), held[static_cast<size_t>(i)]) << i;
 }
 
@@ -166,12 +176,17 @@ TEST(ServoAmps, FaultResetThenEnableAgain) {
   r.service_until(ServoPhase::kConfigured, 500);
   EXPECT_EQ(r.amps->phase(), ServoPhase::kFault);
   EXPECT_EQ(r.drive(2).state(), cia402::State::kFault);
-  EXPECT_FALSE(r.amps->enable());
-  ASSERT_TRUE(r.amps->fault_reset());
+  EXPECT_EQ(r.amps->activate(), Result::kError);
+  r.drives_poll();
+  Text why;
+  r.amps->describe_error(why);
+  EXPECT_STREQ(why.c_str(), "EMCY (joint 2)");
+  // recover() starts the reset; the loop's reads and writes (here service()) carry it out.
+  ASSERT_EQ(r.amps->recover(), Result::kBusy);
   EXPECT_GE(r.service_until(ServoPhase::kConfigured, 100), 0) << to_string(r.amps->fault());
+  EXPECT_EQ(r.amps->recover(), Result::kOk);
   for (int i = 0; i < kN; ++i) EXPECT_EQ(r.drive(i).state(), cia402::State::kSwitchOnDisabled) << i;
-  ASSERT_TRUE(r.amps->enable());
-  EXPECT_GE(r.service_until(ServoPhase::kEnabled, 100), 0) << to_string(r.amps->fault());
+  EXPECT_EQ(r.call_until_done(&Amps::activate, 100), Result::kOk) << to_string(r.amps->fault());
 }
 
 TEST(ServoAmps, APersistentFaultSurvivesTheResetUntilItsCauseIsGone) {
@@ -179,12 +194,12 @@ TEST(ServoAmps, APersistentFaultSurvivesTheResetUntilItsCauseIsGone) {
   r.bring_up_and_enable();
   r.drive(4).inject_fault(0x4310, /*persistent=*/true);  // over-temperature
   r.service_until(ServoPhase::kFault, 10);
-  ASSERT_TRUE(r.amps->fault_reset());
+  ASSERT_EQ(r.amps->recover(), Result::kBusy);
   r.service_until(ServoPhase::kFault, 200);
   EXPECT_EQ(r.amps->phase(), ServoPhase::kFault);
   EXPECT_EQ(r.amps->fault(), ServoFault::kResetTimeout);
   r.drive(4).clear_fault_cause();
-  ASSERT_TRUE(r.amps->fault_reset());
+  ASSERT_EQ(r.amps->recover(), Result::kBusy);
   EXPECT_GE(r.service_until(ServoPhase::kConfigured, 100), 0) << to_string(r.amps->fault());
 }
 
@@ -194,7 +209,7 @@ TEST(ServoAmps, HeartbeatLossComesBackAfterAResetWhileTheDriveIsSilent) {
   r.drive(0).set_silent(true);
   r.service_until(ServoPhase::kFault, 1000);
   ASSERT_EQ(r.amps->fault(), ServoFault::kHeartbeatLost);
-  ASSERT_TRUE(r.amps->fault_reset());
+  ASSERT_EQ(r.amps->recover(), Result::kBusy);
   r.service_until(ServoPhase::kFault, 300);
   EXPECT_EQ(r.amps->fault(), ServoFault::kHeartbeatLost);
   EXPECT_EQ(r.amps->fault_joint(), 0);

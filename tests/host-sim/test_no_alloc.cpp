@@ -1,15 +1,12 @@
 // The control step allocates nothing after initialisation: every allocation made by the
 // process is counted through replaced malloc/calloc/realloc and operator new, and the count
-// over 20,000 control ticks must be zero.
+// over 20,000 ticks of the board runtime (the 1P laboratory) must be zero.
 #include <cstdlib>
 
 #include <gtest/gtest.h>
 
 #include "../support/alloc_counter.hpp"
-#include "ntrfc/controller.hpp"
-#include "ntrfc/hal/control_tick.hpp"
-#include "ntrfc/identity_kinematics.hpp"
-#include "ntrfc/sim/devices_1p.hpp"
+#include "ntrfc/sim/lab_1p.hpp"
 
 using ntrfc::test::start_counting_allocations;
 using ntrfc::test::stop_counting_allocations;
@@ -19,30 +16,17 @@ namespace {
 template <class S>
 long allocations_over_ticks(int ticks) {
   using namespace ntrfc;
-  using Controller = NtrfcController<S, IdentityKinematics<S, 1>>;
-  sim::Plant1P plant(sim::Plant1PParams{}, 1e-4);
-  sim::SimClock clock;
-  sim::ScriptedMaster1P<S> master(clock, sim::RateProfile{});
-  sim::PlantForceSensor1P<S> ft(plant);
-  sim::PlantActuator1P<S> act(plant);
-  Controller c;
-  typename Controller::Params p;
-  p.law.K_F(0) = S(-0.0225);
-  p.servo.kP(0) = S(500);
-  p.servo.kD(0) = S(75);
-  EXPECT_EQ(c.configure(p), ConfigStatus::kOk);
-  hal::ControlTick<Controller, S> tick(c, master, ft, act);
-  EXPECT_TRUE(tick.start());
-
+  sim::Lab1P<S> lab(sim::Scenario1P{});  // the paper's scenario, built in code
+  EXPECT_TRUE(lab.ok());
   long during_ticks = 0;
   for (int k = 0; k < ticks; ++k) {
-    clock.t_s = k * 1e-3;
     start_counting_allocations();
-    tick.tick();
+    lab.control();  // the board runtime's tick: devices, supervisor, controller, command
     during_ticks += stop_counting_allocations();
-    plant.advance(act.f_A_N(), 1e-3);
+    lab.advance();
   }
-  EXPECT_TRUE(plant.in_contact());  // free motion, the transition and contact all exercised
+  EXPECT_TRUE(lab.plant().in_contact());  // free motion, the transition and contact all exercised
+  EXPECT_EQ(lab.runtime().phase(), hal::RuntimePhase::kRunning);
   return during_ticks;
 }
 
@@ -55,7 +39,7 @@ TEST(NoAlloc, HookCountsAllocations) {
   EXPECT_GE(n, 1);
 }
 
-TEST(NoAlloc, ControlTickAllocatesNothingDouble) { EXPECT_EQ(allocations_over_ticks<double>(20000), 0); }
-TEST(NoAlloc, ControlTickAllocatesNothingFloat) { EXPECT_EQ(allocations_over_ticks<float>(20000), 0); }
+TEST(NoAlloc, BoardTickAllocatesNothingDouble) { EXPECT_EQ(allocations_over_ticks<double>(20000), 0); }
+TEST(NoAlloc, BoardTickAllocatesNothingFloat) { EXPECT_EQ(allocations_over_ticks<float>(20000), 0); }
 
 }  // namespace

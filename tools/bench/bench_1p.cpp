@@ -1,12 +1,9 @@
-// ntrfc-bench: speed of the 1P simulation, the k_F sweep and one control tick.
+// ntrfc-bench: speed of the 1P simulation, the k_F sweep and one tick of the board runtime.
 //   tools/ntrfc bench            (all)
 //   tools/ntrfc bench --benchmark_filter=Sweep
 #include <benchmark/benchmark.h>
 
-#include "ntrfc/controller.hpp"
-#include "ntrfc/hal/control_tick.hpp"
-#include "ntrfc/identity_kinematics.hpp"
-#include "ntrfc/sim/devices_1p.hpp"
+#include "ntrfc/sim/lab_1p.hpp"
 #include "ntrfc/sim/run_1p.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 #include "ntrfc/sim/tune_1p.hpp"
@@ -51,29 +48,19 @@ void BM_Sweep1000(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep1000)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
 
-// One control tick: HAL reads, the NTRFC step, the HAL write (plant not advanced).
+// One tick of the board runtime in contact: the devices read, the supervisor, the NTRFC step,
+// the command and the reflection written (the plant not advanced).
 template <class S>
-void BM_ControlTick(benchmark::State& state) {
-  using Controller = ntrfc::NtrfcController<S, ntrfc::IdentityKinematics<S, 1>>;
-  Plant1P plant(Plant1PParams{}, 1e-4);
-  plant.set_state(0.105, 0.0);  // in contact: FMA active
-  SimClock clock;
-  clock.t_s = 2.0;
-  ScriptedMaster1P<S> master(clock, RateProfile{});
-  PlantForceSensor1P<S> ft(plant);
-  PlantActuator1P<S> act(plant);
-  Controller c;
-  typename Controller::Params p;
-  p.law.K_F(0) = S(-0.0225);
-  p.servo.kP(0) = S(500);
-  p.servo.kD(0) = S(75);
-  c.configure(p);
-  ntrfc::hal::ControlTick<Controller, S> tick(c, master, ft, act);
-  tick.start();
-  for (auto _ : state) benchmark::DoNotOptimize(tick.tick().effort(0));
+void BM_BoardTick(benchmark::State& state) {
+  Lab1P<S> lab(paper());
+  lab.plant().set_state(0.105, 0.0);  // in contact: FMA active
+  for (auto _ : state) {
+    lab.runtime().tick();
+    benchmark::DoNotOptimize(lab.out().effort(0));
+  }
 }
-BENCHMARK_TEMPLATE(BM_ControlTick, double);
-BENCHMARK_TEMPLATE(BM_ControlTick, float);
+BENCHMARK_TEMPLATE(BM_BoardTick, double);
+BENCHMARK_TEMPLATE(BM_BoardTick, float);
 
 }  // namespace
 

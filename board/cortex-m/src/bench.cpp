@@ -13,11 +13,14 @@
 //
 // Paths (each a template on the scalar: a new scalar is one more entry in main):
 //   1p-step      NtrfcController<Scalar, IdentityKinematics<1>>::step (the paper's 1P gains)
-//   1p-tick      hal::ControlTick::tick for the 1P: device reads, the step, the command write
+//   1p-tick      hal::BoardRuntime::tick for the 1P on devices with fixed readings: the device
+//                reads, the supervisor, the step, the command and the reflection
 //   6dof-nominal the benchmark arm (tools/bench/bench_6dof_setting.hpp) at its nominal pose
 //   6dof-singular the same at q5 = 0.005 rad (damped least squares engaged)
-// Built twice: ntrfc-cm-bench runs the float core, ntrfc-cm-bench-q20 (NTRFC_CM_BENCH_FIXED) the
-// shipped fixed-point design (Q11.20; the arm's geometry and solve in float), each image on its own.
+// Built three times: ntrfc-cm-bench runs the float core (the 1P and the arm); the shipped fixed-point
+// design (Q11.20) runs in two images, as the two boards would flash them: ntrfc-cm-bench-q20
+// (NTRFC_CM_BENCH_FIXED=1) the 1P board (its step and its board tick), ntrfc-cm-bench-q20-6dof
+// (NTRFC_CM_BENCH_FIXED=2) the arm's step (the geometry and solve in float).
 // Output: a line "RESULT <cpu> <scalar> <key> <value>" per figure ("-" for the image's own
 // figures); tools/bench/cortex-m reads them.
 #include <cstdint>
@@ -27,7 +30,7 @@
 #include "ntrfc/controller.hpp"
 #include "ntrfc/fixed.hpp"
 #include "ntrfc/mixed_kinematics.hpp"
-#include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/hal/board_runtime.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 
 #ifndef NTRFC_CM_CPU_NAME
@@ -125,7 +128,9 @@ struct OneP {
   }
 };
 
-// Devices that return fixed readings: the tick's own cost (virtual calls, copies) on top of the step.
+// Devices that return fixed readings, in the scalar (no plant, no double arithmetic): the one
+// board runtime's own cost (the devices' virtual calls, the supervisor, the step, the command and
+// the reflection) in contact.
 template <class Scalar>
 struct FixedMaster final : hal::MasterDevice<Scalar, 1> {
   hal::DeviceStatus read_rate(Cartesian<Scalar, 1>& x) override {
@@ -141,7 +146,7 @@ struct FixedSensor final : hal::ForceTorqueSensor<Scalar, 1> {
   }
 };
 template <class Scalar>
-struct FixedJoint final : hal::JointActuators<Scalar, 1> {
+struct FixedAmps final : hal::ServoAmplifiers<Scalar, 1> {
   Scalar effort = Scalar(0);
   hal::DeviceStatus read_state(hal::JointState<Scalar, 1>& s) override {
     s.theta_A(0) = Scalar(0.104f);
@@ -152,16 +157,27 @@ struct FixedJoint final : hal::JointActuators<Scalar, 1> {
     effort = c.effort(0);
     return hal::DeviceStatus::kOk;
   }
+  void quick_stop() override {}
+  hal::ServoPhase phase() const override { return hal::ServoPhase::kEnabled; }
+  hal::ServoFault fault() const override { return hal::ServoFault::kNone; }
+  int fault_joint() const override { return -1; }
 };
 
 template <class Scalar>
 struct OnePTick {
+  using Controller = typename OneP<Scalar>::Controller;
+  using Runtime = hal::BoardRuntime<Controller>;
   OneP<Scalar> p;
   FixedMaster<Scalar> master;
   FixedSensor<Scalar> sensor;
-  FixedJoint<Scalar> joint;
-  hal::ControlTick<typename OneP<Scalar>::Controller, Scalar> tick{p.ctl, master, sensor, joint};
-  bool setup() { return p.setup() && tick.start(); }
+  FixedAmps<Scalar> amps;
+  Runtime runtime{p.ctl, {master, sensor, amps}, typename Runtime::Sup::Limits()};
+  bool setup() {
+    if (!p.setup()) return false;
+    for (int i = 0; i < 8 && runtime.phase() != hal::RuntimePhase::kRunning; ++i) runtime.tick();
+    for (int i = 0; i < 200; ++i) runtime.tick();  // past the supervisor's soft start
+    return runtime.phase() == hal::RuntimePhase::kRunning;
+  }
 };
 
 template <class Scalar>
@@ -191,7 +207,7 @@ __attribute__((noinline)) void step_1p() {
 }
 template <class Scalar>
 __attribute__((noinline)) void tick_1p() {
-  g_1p_tick<Scalar>.tick.tick();
+  g_1p_tick<Scalar>.runtime.tick();
 }
 template <class Scalar>
 __attribute__((noinline)) void step_6dof() {
@@ -204,7 +220,7 @@ bool bench_scalar(const Meter& m, const char* scalar) {
   Line().s(kCpu).s(", ").s(scalar).s(" core: instructions per call (mean of ").i(kCalls).s(" warm calls)").end();
   if (!g_1p<Scalar>.setup() || !g_1p_tick<Scalar>.setup()) return false;
   report("1p-step", "1P step", measure(m, step_1p<Scalar>));
-  report("1p-tick", "1P control tick (HAL read, step, write)", measure(m, tick_1p<Scalar>));
+  report("1p-tick", "1P board tick (devices, supervisor, step, command)", measure(m, tick_1p<Scalar>));
   if (!g_6dof<Scalar>.setup(false)) return false;
   const PathResult nominal = measure(m, step_6dof<Scalar>);
   report("6dof-nominal", "6-dof step, nominal", nominal);
@@ -218,9 +234,20 @@ bool bench_scalar(const Meter& m, const char* scalar) {
   return nominal_ok && damped && g_6dof<Scalar>.out.status == StepStatus::kRunning;
 }
 
-#ifdef NTRFC_CM_BENCH_FIXED
-// The shipped fixed-point design (docs/fixed-point.md): the 1P in Q11.20 throughout; the arm's
-// controller in Q11.20 with the geometry and the solve in float (MixedPrecisionKinematics).
+#if defined(NTRFC_CM_BENCH_FIXED) && NTRFC_CM_BENCH_FIXED == 1
+// The shipped fixed-point design (docs/fixed-point.md), the 1P board: Q11.20 throughout, the step
+// and the one board runtime's tick.
+bool bench_fixed(const Meter& m) {
+  g_scalar = "q20";
+  Line().s(kCpu).s(", Q11.20 fixed-point core, the 1P board: instructions per call").end();
+  if (!g_1p<Q20>.setup() || !g_1p_tick<Q20>.setup()) return false;
+  report("1p-step", "1P step", measure(m, step_1p<Q20>));
+  report("1p-tick", "1P board tick (devices, supervisor, step, command)", measure(m, tick_1p<Q20>));
+  return fixed_overflows() == 0;
+}
+#elif defined(NTRFC_CM_BENCH_FIXED)
+// The shipped fixed-point design (docs/fixed-point.md), the arm: the controller in Q11.20 with the
+// geometry and the solve in float (MixedPrecisionKinematics).
 struct SixDofMixed {
   using Inner = SerialChainKinematics<float, 6>;
   using Kin = MixedPrecisionKinematics<Q20, float, Inner>;
@@ -254,12 +281,10 @@ struct SixDofMixed {
 SixDofMixed g_6dof_mixed;
 __attribute__((noinline)) void step_6dof_mixed() { g_6dof_mixed.ctl.step(g_6dof_mixed.in, g_6dof_mixed.out); }
 
+// The arm's controller in Q11.20 with the geometry and the solve in float.
 bool bench_fixed(const Meter& m) {
   g_scalar = "q20";
   Line().s(kCpu).s(", Q11.20 fixed-point core (6-dof: float geometry and solve): instructions per call").end();
-  if (!g_1p<Q20>.setup() || !g_1p_tick<Q20>.setup()) return false;
-  report("1p-step", "1P step", measure(m, step_1p<Q20>));
-  report("1p-tick", "1P control tick (HAL read, step, write)", measure(m, tick_1p<Q20>));
   if (!g_6dof_mixed.setup(false)) return false;
   const PathResult nominal = measure(m, step_6dof_mixed);
   report("6dof-nominal", "6-dof step, nominal", nominal);

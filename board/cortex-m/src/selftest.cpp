@@ -1,7 +1,8 @@
 // ntrfc-cm-selftest: the firmware core on the target, checked against the host.
-//   1p      the paper's 1P closed loop, the plant compiled in (plant_1p_lite.hpp), the control
-//           tick (hal::ControlTick) run by SysTick at 1 kHz: the steady contact force must be
-//           within 0.5% of xdot_C / k_F, with no held tick and no overrun
+//   1p      the paper's 1P closed loop, the plant compiled in (plant_1p_lite.hpp) behind the HAL's
+//           mock hardware, the one board runtime (hal::BoardRuntime) ticked by SysTick at 1 kHz:
+//           the steady contact force must be within 0.5% of xdot_C / k_F, with no held tick, no
+//           overrun, and the board still running (no supervisor stop)
 //   6dof    the 6-dof step on the recorded inputs of vectors/step6_vectors.hpp: every output
 //           within 1e-3 of its full scale of the double core's, the same status every tick
 //   fault   executes an undefined instruction: the HardFault handler must report (exit 3)
@@ -14,7 +15,9 @@
 #include "ntrfc/cm/runtime.hpp"
 #include "ntrfc/controller.hpp"
 #include "ntrfc/fixed.hpp"
-#include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/hal/board_runtime.hpp"
+#include "ntrfc/hal/clock.hpp"
+#include "ntrfc/hal/mock/plant_1p_devices.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "step6_setting.hpp"
 #include "step6_vectors.hpp"
@@ -36,87 +39,52 @@ constexpr double kKF = -0.0225;        // m/(N s)
 constexpr double kKP = 500, kKD = 75;  // N/m, N s/m
 constexpr double kForceTolerance = 0.005;
 
-template <class Scalar>
-class Master1P final : public hal::MasterDevice<Scalar, 1> {
- public:
-  explicit Master1P(const int& tick) : tick_(tick) {}
-  hal::DeviceStatus read_rate(Cartesian<Scalar, 1>& xdot_C) override {
-    const double t = tick_ * kDt;
-    xdot_C(0) = static_cast<Scalar>(t < kRampS ? kRate * t / kRampS : kRate);
-    return hal::DeviceStatus::kOk;
-  }
-
- private:
-  const int& tick_;
-};
-
-template <class Scalar>
-class Sensor1P final : public hal::ForceTorqueSensor<Scalar, 1> {
- public:
-  explicit Sensor1P(const cm::Plant1PLite& plant) : plant_(plant) {}
-  hal::DeviceStatus read_wrench(Cartesian<Scalar, 1>& F_S) override {
-    F_S(0) = static_cast<Scalar>(plant_.contact_force());
-    return hal::DeviceStatus::kOk;
-  }
-
- private:
-  const cm::Plant1PLite& plant_;
-};
-
-template <class Scalar>
-class Actuator1P final : public hal::JointActuators<Scalar, 1> {
- public:
-  explicit Actuator1P(const cm::Plant1PLite& plant) : plant_(plant) {}
-  hal::DeviceStatus read_state(hal::JointState<Scalar, 1>& s) override {
-    s.theta_A(0) = static_cast<Scalar>(plant_.L_A());
-    s.thetadot_A(0) = static_cast<Scalar>(plant_.Ldot_A());
-    return hal::DeviceStatus::kOk;
-  }
-  hal::DeviceStatus write_command(const hal::JointCommand<Scalar, 1>& c) override {
-    f_A_N_ = active_ ? static_cast<double>(c.effort(0)) : 0.0;
-    return hal::DeviceStatus::kOk;
-  }
-  bool activate() override { return active_ = true; }
-  void deactivate() override {
-    active_ = false;
-    f_A_N_ = 0.0;
-  }
-  double f_A_N() const { return f_A_N_; }
-
- private:
-  const cm::Plant1PLite& plant_;
-  double f_A_N_ = 0.0;
-  bool active_ = false;
-};
-
+// The board: the HAL's mock hardware for the 1P (the same devices host-sim's 1P laboratory runs)
+// on the plant compiled in, the controller, and the one board runtime.
 template <class Scalar>
 struct Loop1P {
   using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
+  using Runtime = hal::BoardRuntime<Controller>;
   cm::Plant1PLite plant{cm::Plant1PLiteParams{}, 1e-4};  // 10 plant steps per tick, as host-sim
   int k = 0;
-  Master1P<Scalar> master{k};
-  Sensor1P<Scalar> sensor{plant};
-  Actuator1P<Scalar> actuator{plant};
+  hal::ManualClock clock;
+  hal::mock::ScriptedMaster1P<Scalar> master{clock, hal::mock::RateProfile{kRate, kRampS, 0.0, 0.0}};
+  hal::mock::PlantForceSensor1P<Scalar, cm::Plant1PLite> sensor{plant};
+  hal::mock::PlantEffortAmps1P<Scalar, cm::Plant1PLite> amps{plant, kKP, kKD};
   Controller controller;
-  hal::ControlTick<Controller, Scalar> tick{controller, master, sensor, actuator};
+  Runtime runtime{controller, {master, sensor, amps}, limits()};
   int contact_tick = -1, held = 0, overruns = 0;
   double sum = 0, lo = 1e9, hi = -1e9;
   volatile bool done = false;
+  bool last_overran = false;
+
+  // As host-sim's 1P laboratory: no protective limits, no frozen-sensor watchdog (the plant's
+  // sensor is perfect: exactly 0 in free motion), no soft start (the operator ramps).
+  static typename Runtime::Sup::Limits limits() {
+    typename Runtime::Sup::Limits l;
+    l.dt_s = static_cast<Scalar>(kDt);
+    l.ft_frozen_ticks = 0;
+    l.soft_start = false;
+    return l;
+  }
 
   // The SysTick handler: one control period, then the plant moves on by one period.
   void on_tick() {
     if (done) return;
     const double f = plant.contact_force();
-    if (tick.tick().status != StepStatus::kRunning) ++held;
+    clock.set_ns(static_cast<std::uint64_t>(k) * 1000000ULL);
+    runtime.tick(hal::TickContext{last_overran});
+    if (runtime.last().out.status != StepStatus::kRunning) ++held;
     if (contact_tick < 0 && plant.in_contact()) contact_tick = k;
     if (k >= kTicks1P - kWindow1P) {
       sum += f;
       lo = f < lo ? f : lo;
       hi = f > hi ? f : hi;
     }
-    plant.advance(actuator.f_A_N(), kDt);
+    plant.advance(amps.f_A_N(), kDt);
     if (++k == kTicks1P) done = true;
-    if (cm::systick_pending()) ++overruns;  // the next tick came due while this one ran
+    last_overran = cm::systick_pending();  // the next tick came due while this one ran
+    if (last_overran) ++overruns;
   }
 };
 
@@ -138,8 +106,14 @@ int selftest_1p(const char* scalar) {
   p.law.K_F(0) = static_cast<Scalar>(kKF);
   p.servo.kP(0) = static_cast<Scalar>(kKP);
   p.servo.kD(0) = static_cast<Scalar>(kKD);
-  if (loop.controller.configure(p) != ConfigStatus::kOk || !loop.tick.start()) {
-    Line().s("1P: configure or start refused").end();
+  if (loop.controller.configure(p) != ConfigStatus::kOk) {
+    Line().s("1P: configure refused").end();
+    return cm::kCheckFailed;
+  }
+  // Bring-up and enabling: the mock devices are ready at once.
+  for (int i = 0; i < 8 && loop.runtime.phase() != hal::RuntimePhase::kRunning; ++i) loop.runtime.tick();
+  if (loop.runtime.phase() != hal::RuntimePhase::kRunning) {
+    Line().s("1P: the board did not start: ").s(loop.runtime.fault_reason().c_str()).end();
     return cm::kCheckFailed;
   }
   g_loop<L> = &loop;
@@ -148,14 +122,13 @@ int selftest_1p(const char* scalar) {
   while (!loop.done) __asm volatile("wfi");
   cm::systick_stop();
   ntrfc_cm_systick_hook = nullptr;
-  loop.tick.stop();
 
   const double theory = kRate / kKF;
   const double f_ss = loop.sum / kWindow1P;
   const double err = absd(f_ss / theory - 1.0);
   const double ripple = absd((loop.hi - loop.lo) / theory);
   const bool ok = loop.contact_tick >= 0 && err <= kForceTolerance && ripple <= kForceTolerance &&
-                  loop.held == 0 && loop.overruns == 0;
+                  loop.held == 0 && loop.overruns == 0 && loop.runtime.phase() == hal::RuntimePhase::kRunning;
   Line l;
   l.s("1P closed loop, ").s(scalar).s(" core, SysTick at 1 kHz, ").i(kTicks1P).s(" ticks: contact at ")
       .f(loop.contact_tick * kDt, 3).s(" s").end();

@@ -156,8 +156,7 @@ int main(int argc, char** argv) {
     const std::int64_t woke = now_ns();
     if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
     if (g_stop) b.request_stop();
-    b.set_overran(last_overran);
-    b.tick();
+    b.tick(last_overran);
     const std::int64_t end = now_ns();
     if (end - woke > max_tick_ns) max_tick_ns = end - woke;
     last_overran = end > deadline + period_ns;
@@ -190,7 +189,7 @@ int main(int argc, char** argv) {
         "\"overruns\": %llu, \"resyncs\": %llu, \"max_wake_late_us\": %.1f, \"max_tick_us\": %.1f, \"sched_fifo\": %s, "
         "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu, "
         "\"supervisor\": \"%s\", \"supervisor_reason\": \"%s\", \"supervisor_transitions\": %u}\n",
-        board::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
+        hal::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
         static_cast<unsigned long long>(b.running_ticks()), static_cast<unsigned long long>(b.held_steps()),
         static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(resyncs), max_wake_late_ns * 1e-3,
         max_tick_ns * 1e-3, fifo ? "true" : "false", b.xdot_C(), b.k_F(), mean_f, expected,
@@ -198,7 +197,7 @@ int main(int argc, char** argv) {
         b.supervisor().transitions());
   } else {
     std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
-                board::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
+                hal::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
                 static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
                 static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
     std::printf("ntrfc-board: F_M %.4f N over the last 500 steps that ran; xdot_C / K_F = %.4f N\n", mean_f, expected);

@@ -95,6 +95,7 @@ class NtrfcController {
  public:
   static constexpr int kCart = Kinematics::kCart;
   static constexpr int kJoints = Kinematics::kJoints;
+  using ScalarType = Scalar;
   using Params = NtrfcParams<Scalar, kCart, kJoints>;
   using Inputs = NtrfcInputs<Scalar, kCart, kJoints>;
   using Outputs = NtrfcOutputs<Scalar, kCart, kJoints>;

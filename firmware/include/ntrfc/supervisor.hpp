@@ -123,9 +123,12 @@ struct SupervisorLimits {
 
   Scalar dt_s = Scalar(0.001);
   Scalar hold_ramp_s = Scalar(0.1);          ///< master lost: the command reaches zero within this
+  /// After the drives are enabled the operator's command ramps up from zero at the hold ramp's
+  /// rate (a soft start); false: at once (a simulated operator that ramps by itself).
+  bool soft_start = true;
   std::uint16_t master_timeout_ticks = 20;   ///< stale for longer than this (or the link's fault): holding
   std::uint16_t ft_stale_ticks = 5;          ///< F/T not OK (stale) for longer than this: fault
-  std::uint16_t ft_frozen_ticks = 500;       ///< 0.5 s without change on an axis while moving
+  std::uint16_t ft_frozen_ticks = 500;       ///< 0.5 s without change on an axis while moving (0: not watched, a noiseless simulated sensor)
   Scalar ft_frozen_motion = Scalar(0.01);    ///< |thetadot_A| above which the arm "moves" (rad/s, m/s)
   CartVec ft_range = CartVec::Constant(kBig);  ///< |F_S(i)| at or beyond: saturated
   std::uint16_t overruns_in_row = 3;         ///< deadline overruns in a row: fault
@@ -172,7 +175,11 @@ class Supervisor {
   /// Operator/board requests. enable() from disabled; drives_enabled() once the amplifiers
   /// report operation enabled and the controller is armed; reset() from fault or emergency stop.
   bool enable() { return state_ == SupervisorState::kDisabled && go(SupervisorState::kEnabling, StopReason::kEnableRequested); }
-  bool drives_enabled() { return state_ == SupervisorState::kEnabling && go(SupervisorState::kEnabled, StopReason::kDrivesEnabled); }
+  bool drives_enabled() {
+    if (state_ != SupervisorState::kEnabling) return false;
+    gain_ = lim_.soft_start ? Scalar(0) : Scalar(1);
+    return go(SupervisorState::kEnabled, StopReason::kDrivesEnabled);
+  }
   void disable() {
     if (state_ == SupervisorState::kEnabled || state_ == SupervisorState::kHolding || state_ == SupervisorState::kEnabling)
       go(SupervisorState::kDisabled, StopReason::kDisableRequested);
@@ -269,23 +276,34 @@ class Supervisor {
       if (a >= lim_.ft_range(i)) return StopReason::kFtSaturated;
     }
     if (check_frozen(in)) return StopReason::kFtFrozen;
-    // Joints: position beyond the limits, velocity well beyond, following error.
+    // Joints: position beyond the limits, velocity well beyond, following error. Written so that
+    // a limit left at its default (the scalar's largest value) never overflows a fixed-point
+    // scalar: the margin moves to the measured side, the factor becomes a division.
     for (int j = 0; j < NJoint; ++j) {
-      if (in.theta_A(j) < lim_.theta_min(j) - lim_.theta_margin || in.theta_A(j) > lim_.theta_max(j) + lim_.theta_margin)
+      if (in.theta_A(j) + lim_.theta_margin < lim_.theta_min(j) || in.theta_A(j) - lim_.theta_margin > lim_.theta_max(j))
         return StopReason::kJointPositionLimit;
       const Scalar v = in.thetadot_A(j) < Scalar(0) ? -in.thetadot_A(j) : in.thetadot_A(j);
-      if (v > lim_.thetadot_max(j) * Scalar(1.5)) return StopReason::kJointVelocityLimit;
+      if (v / Scalar(1.5) > lim_.thetadot_max(j)) return StopReason::kJointVelocityLimit;
       const Scalar e = in.theta_C(j) - in.theta_A(j);
       if ((e < Scalar(0) ? -e : e) > lim_.following_error_max(j)) return StopReason::kServoFollowingError;
     }
-    // Contact wrench (protective stop).
+    // Contact wrench (protective stop), watched only where a limit is set.
     const int nf = NCart < 3 ? NCart : 3;
-    Scalar f2 = Scalar(0), m2 = Scalar(0);
-    for (int i = 0; i < nf; ++i) f2 += in.F_M(i) * in.F_M(i);
-    for (int i = nf; i < NCart; ++i) m2 += in.F_M(i) * in.F_M(i);
-    if (f2 > lim_.contact_force_max * lim_.contact_force_max) return StopReason::kContactForceLimit;
-    if (m2 > lim_.contact_moment_max * lim_.contact_moment_max) return StopReason::kContactMomentLimit;
+    if (lim_.contact_force_max < Limits::kBig && exceeds(in.F_M, 0, nf, lim_.contact_force_max)) return StopReason::kContactForceLimit;
+    if (lim_.contact_moment_max < Limits::kBig && exceeds(in.F_M, nf, NCart, lim_.contact_moment_max))
+      return StopReason::kContactMomentLimit;
     return StopReason::kNone;
+  }
+
+  /// |v(from..to)| > limit, as |v / limit|^2 > 1: no square of a force (a fixed-point scalar's
+  /// range is a few thousand).
+  static bool exceeds(const CartVec& v, int from, int to, Scalar limit) {
+    Scalar sq = Scalar(0);
+    for (int i = from; i < to; ++i) {
+      const Scalar q = v(i) / limit;
+      sq += q * q;
+    }
+    return sq > Scalar(1);
   }
 
   /// An axis that has not changed for ft_frozen_ticks while some joint moves faster than
@@ -300,7 +318,7 @@ class Supervisor {
     for (int i = 0; i < NCart; ++i) any_still = any_still || in.F_S(i) == last_F_S_(i);
     last_F_S_ = in.F_S;
     frozen_ = moving && any_still ? static_cast<std::uint16_t>(frozen_ < 0xFFFF ? frozen_ + 1 : frozen_) : 0;
-    return frozen_ >= lim_.ft_frozen_ticks;
+    return lim_.ft_frozen_ticks > 0 && frozen_ >= lim_.ft_frozen_ticks;
   }
 
   StopReason check_hold(const Inputs& in) {

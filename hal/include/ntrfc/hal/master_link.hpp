@@ -107,8 +107,21 @@ inline bool decode_control(const CanFrame& f, std::uint8_t& flags, std::uint8_t&
 template <class Scalar>
 class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
  public:
-  MasterLinkDevice(CanBus& bus, std::uint32_t base_id, std::uint16_t timeout_ticks = 20)
-      : bus_(bus), base_(base_id), timeout_(timeout_ticks) {}
+  /// `control_timeout_ticks` > 0: station control (the CONTROL frames carry the emergency stop
+  /// and the reset requests; silent for longer than this, the emergency stop); 0: none.
+  MasterLinkDevice(CanBus& bus, std::uint32_t base_id, std::uint16_t timeout_ticks = 20,
+                   std::uint16_t control_timeout_ticks = 0)
+      : bus_(bus), base_(base_id), timeout_(timeout_ticks), control_timeout_(control_timeout_ticks) {}
+
+  /// Outside the loop the link is drained, so that its queue stays short and its timeout current.
+  Result configure() override {
+    service();
+    return Result::kOk;
+  }
+  void service() override {
+    Cartesian<Scalar, 6> xdot;
+    read_rate(xdot);
+  }
 
   DeviceStatus read_rate(Cartesian<Scalar, 6>& xdot_C) override {
     CanFrame f;
@@ -154,18 +167,19 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   }
 
   /// Force reflection to the station: the contact force (N) the operator's hand should feel.
-  bool write_reflection(const Cartesian<Scalar, 6>& F) {
+  bool write_reflection(const Cartesian<Scalar, 6>& F) override {
     const double f[3] = {static_cast<double>(F(0)), static_cast<double>(F(1)), static_cast<double>(F(2))};
     return bus_.send(encode3(base_ + 2, f, kForceLsb, reflect_seq_++));
   }
 
   /// Station control: the emergency stop as the board must take it this tick, pressed or the
-  /// CONTROL frames silent for more than `timeout_ticks` (or never heard). Call after read_rate().
-  bool estop(std::uint16_t timeout_ticks) const {
-    return !control_any_ || estop_pressed_ || control_since_ > timeout_ticks;
+  /// CONTROL frames silent for more than the control timeout (or never heard). Call after
+  /// read_rate(). Without station control: never.
+  bool estop() const override {
+    return control_timeout_ > 0 && (!control_any_ || estop_pressed_ || control_since_ > control_timeout_);
   }
   /// Reset requests received so far (each new sequence number carrying the reset bit).
-  std::uint32_t reset_requests() const { return reset_requests_; }
+  std::uint32_t reset_requests() const override { return reset_requests_; }
 
   std::uint32_t commands() const { return commands_; }
   std::uint32_t bad_frames() const { return bad_frames_; }
@@ -174,6 +188,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   CanBus& bus_;
   std::uint32_t base_;
   std::uint16_t timeout_;
+  std::uint16_t control_timeout_;
   double pending_[6] = {0, 0, 0, 0, 0, 0};
   double rate_[6] = {0, 0, 0, 0, 0, 0};
   std::uint8_t seq_[2] = {0, 0};

@@ -1,13 +1,11 @@
-// The servo amplifiers as the board sees them: the joint actuators of the control tick plus the
-// amplifiers' own lifecycle (bring-up, enable, disable, quick stop, fault reset) and their
-// status. CiA 402 drives over CANopen implement it (canopen/cia402_servo_amps.hpp); so can any
-// other amplifier family.
+// The servo amplifiers as the board sees them: the device lifecycle (devices.hpp), the joints'
+// state and targets, the quick stop, and their phase and fault.
 //
-// Phases: kIdle -> bring_up() -> kWaitBootUp -> kConfiguring -> kConfigured (communication up,
-// drives not enabled: no motion) -> enable() -> kEnabling -> kEnabled (targets are followed).
-// quick_stop() and disable() return to kConfigured; any fault goes to kFault, where the drives
-// are held in quick stop; leaving kFault takes fault_reset() (-> kResetting -> kConfigured) and
-// then enable() again, never a timeout.
+// Phases: kIdle -> configure() -> kWaitBootUp -> kConfiguring -> kConfigured (communication up,
+// drives not enabled: no motion) -> activate() -> kEnabling -> kEnabled (targets are followed).
+// quick_stop() and deactivate() return to kConfigured; any fault goes to kFault, where the
+// drives are held in quick stop; leaving kFault takes recover() (-> kResetting -> kConfigured)
+// and then activate() again, never a timeout.
 #pragma once
 
 #include <cstdint>
@@ -37,7 +35,8 @@ enum class ServoFault : std::uint8_t {
   kEmcy,
   kUnexpectedState,  ///< a drive left operation enabled on its own
   kBusOff,
-  kResetTimeout,     ///< a drive stayed in fault after fault_reset()
+  kResetTimeout,     ///< a drive stayed in fault after recover()
+  kFollowingError,   ///< a drive's own following-error limit
 };
 
 constexpr const char* to_string(ServoPhase p) {
@@ -66,29 +65,51 @@ constexpr const char* to_string(ServoFault f) {
     case ServoFault::kUnexpectedState: return "unexpected CiA 402 state";
     case ServoFault::kBusOff: return "bus off";
     case ServoFault::kResetTimeout: return "fault reset timeout";
+    case ServoFault::kFollowingError: return "following error";
   }
   return "?";
 }
 
+/// The servo amplifiers of every joint: the joints' actual state in, targets out, the device
+/// lifecycle (configure = bring-up: communication up, actual positions known, drives not
+/// enabled; activate = enable with target = actual; deactivate = disable; recover = fault reset)
+/// and the quick stop. CiA 402 drives (canopen/cia402_servo_amps.hpp), the simulated amplifiers of
+/// host-sim and hal/mock implement it; fault_devices.hpp wraps any of them.
+///
+/// In the control loop read_state() receives and write_command() transmits (a CiA 402 board: the
+/// TPDOs that answered the last SYNC in, RPDOs and SYNC out). quick_stop() tells every drive to
+/// stop and hold now; the drives stay stopped (and write_command() only keeps them told: no
+/// target is followed) until activate() or deactivate(). Outside the loop, service() does both
+/// halves.
 template <class Scalar, int N>
-class ServoAmplifiers : public JointActuators<Scalar, N> {
+class ServoAmplifiers : public Device {
  public:
-  /// Starts the bring-up; service() carries it on.
-  virtual void bring_up() = 0;
-  /// One tick outside the control loop (bring-up, enabling, resetting, holding): receive and
-  /// transmit. Inside the loop read_state() receives and write_command() transmits.
-  virtual void service() = 0;
-  /// From kConfigured: targets are set to the actual positions, then the drives are enabled.
-  virtual bool enable() = 0;
-  virtual void disable() = 0;
+  virtual DeviceStatus read_state(JointState<Scalar, N>& state) = 0;
+  virtual DeviceStatus write_command(const JointCommand<Scalar, N>& command) = 0;
   virtual void quick_stop() = 0;
-  virtual bool fault_reset() = 0;
-  /// Disable, then stop communication (NMT stop): the last thing before exit.
-  virtual void shutdown() = 0;
   virtual ServoPhase phase() const = 0;
   virtual ServoFault fault() const = 0;
   /// The joint whose drive caused fault(), or -1.
   virtual int fault_joint() const = 0;
+  /// Position-mode amplifiers take theta_C; effort-mode ones the firmware's effort.
+  virtual JointCommandMode mode() const { return JointCommandMode::kPosition; }
+
+  /// The amplifiers' condition as the supervisor takes it.
+  virtual ServoCondition condition() const {
+    if (phase() != ServoPhase::kFault) return phase() == ServoPhase::kEnabled ? ServoCondition::kOk : ServoCondition::kNotEnabled;
+    switch (fault()) {
+      case ServoFault::kHeartbeatLost: return ServoCondition::kHeartbeatLost;
+      case ServoFault::kEmcy: return ServoCondition::kEmcy;
+      case ServoFault::kUnexpectedState: return ServoCondition::kUnexpectedState;
+      case ServoFault::kBusOff: return ServoCondition::kBusOff;
+      default: return ServoCondition::kOtherFault;
+    }
+  }
+
+  void describe_error(Text& out) const override {
+    out.add(to_string(fault()));
+    if (fault_joint() >= 0) out.add(" (joint ").num(fault_joint()).add(")");
+  }
 };
 
 }  // namespace ntrfc::hal

@@ -82,6 +82,8 @@ class ArmPlant6 {
   void quick_stop();
   /// After a reset: the drives take targets again, starting from `theta` (where they hold).
   void release_quick_stop(const Q6& theta);
+  /// Fault reset: the following-error fault cleared (the drives still hold where they are).
+  void clear_fault();
   /// A seized joint (fault injection): joint `j` held where it is by a brake, or released.
   void set_brake(int j, bool on);
   /// The sum of the contact forces on the peg, in the base frame (N).

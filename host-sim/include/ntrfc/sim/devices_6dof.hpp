@@ -5,8 +5,9 @@
 #include <algorithm>
 
 #include "ntrfc/hal/devices.hpp"
+#include "ntrfc/hal/mock/plant_1p_devices.hpp"  // rate_profile
+#include "ntrfc/hal/servo_amps.hpp"
 #include "ntrfc/sim/arm_plant_6dof.hpp"
-#include "ntrfc/sim/devices_1p.hpp"  // rate_profile
 
 namespace ntrfc::sim {
 
@@ -15,8 +16,8 @@ inline Vec<double, 6> scripted_twist(const Scenario6& s, double t_s) {
   Vec<double, 6> v;
   for (int i = 0; i < 3; ++i) {
     const size_t k = static_cast<size_t>(i);
-    v(i) = rate_profile(s.linear_m_per_s[k], s.linear_start_s[k], s.ramp_s, s.hold_s, t_s);
-    v(3 + i) = rate_profile(s.angular_rad_per_s[k], s.angular_start_s[k], s.ramp_s, s.hold_s, t_s);
+    v(i) = hal::mock::rate_profile(s.linear_m_per_s[k], s.linear_start_s[k], s.ramp_s, s.hold_s, t_s);
+    v(3 + i) = hal::mock::rate_profile(s.angular_rad_per_s[k], s.angular_start_s[k], s.ramp_s, s.hold_s, t_s);
   }
   return v;
 }
@@ -40,7 +41,7 @@ class SimMaster6 final : public hal::MasterDevice<Scalar, 6> {
   }
 
   /// The force the master's motors apply to the stylus: reflect_scale F_M (translational).
-  bool write_reflection(const Cartesian<Scalar, 6>& F_M) {
+  bool write_reflection(const Cartesian<Scalar, 6>& F_M) override {
     for (int i = 0; i < 3; ++i) reflection_N_(i) = s_.reflect_scale * static_cast<double>(F_M(i));
     return true;
   }
@@ -88,12 +89,26 @@ class SimForceTorque6 final : public hal::ForceTorqueSensor<Scalar, 6> {
 
 /// The six servo amplifiers: position mode (CSP) takes theta_C; torque mode applies the
 /// firmware's PD effort plus the board's gravity feed-forward (the model's, as a board would
-/// compute from its own). A following-error fault reads as a device fault.
+/// compute from its own). A following error faults the drives (they hold where they are); a
+/// quick stop holds every joint where it found it until activate(). recover() clears the fault.
 template <class Scalar>
-class SimServoAmps6 final : public hal::JointActuators<Scalar, 6> {
+class SimServoAmps6 final : public hal::ServoAmplifiers<Scalar, 6> {
  public:
   SimServoAmps6(ArmPlant6& plant, ServoMode mode) : plant_(plant), mode_(mode) {}
 
+  hal::Result activate() override {
+    if (plant_.amps().quick_stopped) plant_.release_quick_stop(plant_.q());
+    active_ = true;
+    return hal::Result::kOk;
+  }
+  hal::Result deactivate() override {
+    active_ = false;
+    return hal::Result::kOk;
+  }
+  hal::Result recover() override {
+    plant_.clear_fault();
+    return hal::Result::kOk;
+  }
   hal::DeviceStatus read_state(hal::JointState<Scalar, 6>& s) override {
     s.theta_A = plant_.q().cast<Scalar>();
     s.thetadot_A = plant_.qdot().cast<Scalar>();
@@ -105,8 +120,16 @@ class SimServoAmps6 final : public hal::JointActuators<Scalar, 6> {
     else plant_.command_effort(c.effort.template cast<double>() + plant_.gravity_Nm());
     return plant_.amps().fault ? hal::DeviceStatus::kFault : hal::DeviceStatus::kOk;
   }
-  bool activate() override { active_ = true; return true; }
-  void deactivate() override { active_ = false; }
+  void quick_stop() override { plant_.quick_stop(); }
+  hal::ServoPhase phase() const override {
+    if (plant_.amps().fault) return hal::ServoPhase::kFault;
+    return active_ && !plant_.amps().quick_stopped ? hal::ServoPhase::kEnabled : hal::ServoPhase::kConfigured;
+  }
+  hal::ServoFault fault() const override { return plant_.amps().fault ? hal::ServoFault::kFollowingError : hal::ServoFault::kNone; }
+  int fault_joint() const override { return plant_.amps().fault_joint; }
+  hal::JointCommandMode mode() const override {
+    return mode_ == ServoMode::kCsp ? hal::JointCommandMode::kPosition : hal::JointCommandMode::kEffort;
+  }
 
  private:
   ArmPlant6& plant_;

@@ -1,5 +1,5 @@
-// Runs a 1P scenario: the firmware's NtrfcController behind the HAL's ControlTick, the plant
-// behind the simulated devices, the plant integrated between ticks.
+// Runs a 1P scenario: the 1P laboratory (lab_1p.hpp: the one board runtime over the HAL's mock
+// hardware on the plant), the plant integrated between ticks.
 #pragma once
 
 #include <cstdint>

@@ -1,5 +1,5 @@
 // Runs a 6-dof scenario: the firmware's NtrfcController with the serial-chain kinematics behind
-// the HAL's ControlTick, the MuJoCo laboratory behind the simulated devices (servo amps, wrist
+// the one board runtime (Lab6), the MuJoCo laboratory behind the simulated devices (servo amps, wrist
 // F/T sensor, master), the physics advanced between ticks.
 #pragma once
 

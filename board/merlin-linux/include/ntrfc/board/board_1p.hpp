@@ -1,25 +1,13 @@
-// The Linux board's runtime for the 1P model: one prismatic joint on a CiA 402 amplifier in
-// CSP mode, one axis of an ATI F/T sensor, one axis of the master link. Platform-independent:
-// it sees three CanBus endpoints (one SocketCAN socket each on the board, VirtualCanBus
-// endpoints in tests), so the same object runs against hardware, against the emulators over
-// vcan, and in-process.
+// The Linux board for the 1P model, as a composition: one prismatic joint on a CiA 402
+// amplifier in CSP mode, one axis of an ATI F/T sensor, one axis of the master link, the
+// controller, and the one board runtime (hal/board_runtime.hpp) that runs them, phase by phase
+// and tick by tick. Platform-independent: it sees three CanBus endpoints (one SocketCAN socket
+// each on the board, VirtualCanBus endpoints in tests), so the same object runs against
+// hardware, against the emulators over vcan, and in-process.
 //
-// tick() is called once per control period, in every phase:
-//   kBringUp      NMT reset, boot-up, SDO configuration; the F/T calibration read (if "bus")
-//   kEnabling     enable sequence with target = actual
-//   kRunning      read master, F/T, joints -> the supervisor (watchdogs, limits, the gated
-//                 command) -> NTRFC step -> targets + SYNC; force reflection to the master.
-//                 Holding (master link lost, CAN error-passive) keeps running with the command
-//                 ramped to zero; a supervisor fault is a controlled stop: theta_C held, quick
-//                 stop to the amplifiers, then kFault
-//   kStopping     quick stop held for a few ticks, then disable and NMT stop
-//   kStopped      done (clean)
-//   kFault        the amplifiers' fault (or the bring-up's): quick stop held, then shut down.
-//                 With station control (master.station_control) a supervisor stop (a fault or
-//                 the emergency stop) holds the quick stop instead and waits for the operator's
-//                 reset: the supervisor refuses it while the cause is present; accepted, the
-//                 drives' faults are reset and the board goes through kEnabling again (armed
-//                 at the measured position: no jump)
+// With station control (master.station_control) a supervisor stop (a fault or the emergency
+// stop) holds the quick stop and waits for the operator's reset; otherwise it shuts down.
+// Given FaultSwitches, every device is wrapped in its fault decorator (fault injection tests).
 #pragma once
 
 #include <array>
@@ -28,19 +16,18 @@
 
 #include "ntrfc/board/board_config.hpp"
 #include "ntrfc/controller.hpp"
-#include "ntrfc/hal/ati/ati_calibration_reader.hpp"
 #include "ntrfc/hal/ati/ati_ft_sensor.hpp"
 #include "ntrfc/hal/axis_select.hpp"
+#include "ntrfc/hal/board_runtime.hpp"
+#include "ntrfc/hal/can/bus_monitor.hpp"
 #include "ntrfc/hal/canopen/cia402_servo_amps.hpp"
-#include "ntrfc/hal/control_tick.hpp"
+#include "ntrfc/hal/fault_devices.hpp"
 #include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/identity_kinematics.hpp"
-#include "ntrfc/supervisor.hpp"
 
 namespace ntrfc::board {
 
-enum class BoardPhase : std::uint8_t { kBringUp, kEnabling, kRunning, kStopping, kStopped, kFault };
-const char* to_string(BoardPhase p);
+using BoardPhase = hal::RuntimePhase;
 
 /// CAN filters for each device's socket (standard data frames only).
 struct DeviceFilters {
@@ -55,7 +42,8 @@ class Board1P {
  public:
   using Scalar = double;
   using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
-  using Sup = Supervisor<Scalar, 1, 1>;
+  using Runtime = hal::BoardRuntime<Controller>;
+  using Sup = Runtime::Sup;
 
   struct Buses {
     hal::CanBus& amps;
@@ -63,28 +51,30 @@ class Board1P {
     hal::CanBus& master;
   };
 
-  /// `config` must have loaded (load_board_config) with model "1p".
-  Board1P(const BoardConfig& config, Buses buses);
+  /// `config` must have loaded (load_board_config) with model "1p". `faults`: wrap every device
+  /// in its fault decorator (tests), or nullptr.
+  Board1P(const BoardConfig& config, Buses buses, const hal::FaultSwitches* faults = nullptr);
 
-  /// One control period.
-  void tick();
+  /// One control period; `overran`: the last one missed its deadline.
+  void tick(bool overran = false);
   /// Ask for a safe shutdown (SIGINT/SIGTERM, or the end of the configured duration).
-  void request_stop() { stop_requested_ = true; }
-  /// The board's loop reports that the last tick missed its deadline.
-  void set_overran(bool overran) { overran_ = overran; }
+  void request_stop() { runtime_.request_stop(); }
 
-  BoardPhase phase() const { return phase_; }
-  bool done() const { return phase_ == BoardPhase::kStopped || (phase_ == BoardPhase::kFault && shut_down_); }
+  BoardPhase phase() const { return runtime_.phase(); }
+  bool done() const { return runtime_.done(); }
   /// Why the board is in kFault, or "".
-  const std::string& fault_reason() const { return fault_reason_; }
+  std::string fault_reason() const { return runtime_.fault_reason().c_str(); }
 
   // Telemetry.
-  std::uint64_t ticks() const { return ticks_; }
-  std::uint64_t running_ticks() const { return running_ticks_; }
-  const Controller::Outputs& last() const { return out_; }
-  const Sup& supervisor() const { return sup_; }
+  const Runtime& runtime() const { return runtime_; }
+  /// Every tick's record goes to `sink` too (nullptr: none).
+  void set_telemetry(Runtime::Sink* sink) { runtime_.set_sink(sink); }
+  std::uint64_t ticks() const { return runtime_.ticks(); }
+  std::uint64_t running_ticks() const { return runtime_.running_ticks(); }
+  const Controller::Outputs& last() const { return runtime_.last().out; }
+  const Sup& supervisor() const { return runtime_.supervisor(); }
   /// The tick (since construction) at which the supervisor stopped the arm, or 0.
-  std::uint64_t stop_tick() const { return stop_tick_; }
+  std::uint64_t stop_tick() const { return runtime_.stop_tick(); }
   double xdot_C() const { return xdot_C_; }
   double k_F() const { return config_.k_F[0]; }
   /// Mean F_M over the last `window` steps that ran (not held; a ring of 1000), N.
@@ -92,40 +82,23 @@ class Board1P {
   std::uint64_t held_steps() const { return held_steps_; }
   const hal::Cia402ServoAmps<Scalar, 1>& amps() const { return amps_; }
   /// Station control: resets accepted and refused (the cause was still present).
-  std::uint32_t resets() const { return resets_; }
-  std::uint32_t resets_refused() const { return resets_refused_; }
+  std::uint32_t resets() const { return runtime_.resets(); }
+  std::uint32_t resets_refused() const { return runtime_.resets_refused(); }
 
  private:
-  void fail(const std::string& why);
-  void drain_master();
-  void bring_up();
-  void enabling();
-  void running();
-  hal::DeviceStatus step_supervised();
-  void fault_wait();
-  void stopping();
-
   BoardConfig config_;
-  Buses buses_;
   hal::Cia402ServoAmps<Scalar, 1> amps_;
   hal::AtiForceTorqueSensor<Scalar> ft6_;
   hal::ForceTorqueAxis<Scalar> ft_;
-  hal::ati::AtiCalibrationReader cal_reader_;
   hal::master_link::MasterLinkDevice<Scalar> master6_;
   hal::MasterAxis<Scalar> master_;
+  hal::CanBusMonitor<1> buses_;
+  hal::FaultSwitches no_faults_;
+  hal::FaultDecorators<Scalar, 1, 1> faulty_;
   Controller controller_;
-  hal::ControlTick<Controller, Scalar> tick_;  // start-up (configure, arm at the measured position)
-  Sup sup_;
-  Controller::Outputs out_{};
+  Runtime runtime_;
 
-  BoardPhase phase_ = BoardPhase::kBringUp;
-  bool calibrated_ = false, stop_requested_ = false, shut_down_ = false, overran_ = false;
-  bool resettable_ = false, reset_pending_ = false;
-  std::uint32_t resets_seen_ = 0, resets_ = 0, resets_refused_ = 0;
-  std::uint64_t stop_tick_ = 0;
-  int phase_ticks_ = 0;
-  std::string fault_reason_;
-  std::uint64_t ticks_ = 0, running_ticks_ = 0, held_steps_ = 0, valid_steps_ = 0;
+  std::uint64_t held_steps_ = 0, valid_steps_ = 0;
   double xdot_C_ = 0;
   std::array<double, 1000> f_ring_{};
 };

@@ -60,6 +60,8 @@ class AtiCalibrationReader {
   }
 
   const Calibration& calibration() const { return cal_; }
+  /// What the last poll() returned.
+  Result poll_result() const { return result_; }
   /// The step that was in progress: 0..5 a matrix row, 6 the counts per unit.
   int step() const { return step_; }
 

@@ -22,6 +22,8 @@ template <class Scalar, int N>
 class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
  public:
   static constexpr int kMaxVelocityWindow = 16;
+  /// TPDO1s from every drive before configure() is done: its actual position is known.
+  static constexpr std::uint64_t kTpdosBeforeConfigured = 3;
 
   /// velocity_window: samples between the two positions of the velocity estimate (1..16).
   Cia402ServoAmps(CanBus& bus, const std::array<Cia402DriveConfig, N>& drives, const Cia402MasterConfig& cfg,
@@ -30,14 +32,42 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
         period_s_(static_cast<double>(cfg.period_ms) * 1e-3),
         window_(velocity_window < 1 ? 1 : velocity_window > kMaxVelocityWindow ? kMaxVelocityWindow : velocity_window) {}
 
-  // Lifecycle of the control tick: communication must be up (configure) and the drives enabled
-  // (activate) before the loop runs; deactivate() disables them.
-  bool configure() override {
-    const ServoPhase p = master_.phase();
-    return p == ServoPhase::kConfigured || p == ServoPhase::kEnabling || p == ServoPhase::kEnabled;
+  // The device lifecycle. Each call that takes ticks polls the bus once (receive, then transmit)
+  // and says where it stands: configure() starts the bring-up (NMT reset communication, boot-up,
+  // the SDO configuration, NMT start) and is done once every drive has sent a few TPDO1s (the
+  // actual positions are known); activate() runs the enable sequence with target = actual.
+  Result configure() override {
+    if (master_.phase() == ServoPhase::kIdle) master_.start();
+    master_.poll();
+    if (master_.phase() == ServoPhase::kFault) return Result::kError;
+    if (master_.phase() != ServoPhase::kConfigured) return Result::kBusy;
+    for (int i = 0; i < N; ++i)
+      if (master_.tpdo_count(i) < kTpdosBeforeConfigured) return Result::kBusy;
+    return Result::kOk;
   }
-  bool activate() override { return master_.phase() == ServoPhase::kEnabled; }
-  void deactivate() override { master_.disable(); }
+  Result activate() override {
+    if (master_.phase() == ServoPhase::kConfigured) master_.enable();
+    master_.poll();
+    if (master_.phase() == ServoPhase::kFault) return Result::kError;
+    return master_.phase() == ServoPhase::kEnabled ? Result::kOk : Result::kBusy;
+  }
+  Result deactivate() override {
+    master_.disable();
+    return Result::kOk;
+  }
+  /// Fault reset (controlword 0x80 on a rising edge). Called while the loop keeps reading and
+  /// writing (which carries the reset out): it starts the reset and reports, without polling.
+  Result recover() override {
+    switch (master_.phase()) {
+      case ServoPhase::kFault: return master_.fault_reset() ? Result::kBusy : Result::kError;
+      case ServoPhase::kResetting: return Result::kBusy;
+      case ServoPhase::kConfigured: return Result::kOk;
+      default: return Result::kError;
+    }
+  }
+  void service() override { master_.poll(); }
+  /// Disable, then stop communication (NMT stop).
+  void shutdown() override { master_.shutdown(); }
 
   DeviceStatus read_state(JointState<Scalar, N>& state) override {
     master_.receive();
@@ -79,13 +109,7 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
     return enabled ? DeviceStatus::kOk : DeviceStatus::kFault;
   }
 
-  void bring_up() override { master_.start(); }
-  void service() override { master_.poll(); }
-  bool enable() override { return master_.enable(); }
-  void disable() override { master_.disable(); }
   void quick_stop() override { master_.quick_stop(); }
-  bool fault_reset() override { return master_.fault_reset(); }
-  void shutdown() override { master_.shutdown(); }
   ServoPhase phase() const override { return master_.phase(); }
   ServoFault fault() const override { return master_.fault(); }
   int fault_joint() const override { return master_.fault_drive(); }
