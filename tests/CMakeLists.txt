@@ -66,7 +66,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
-ntrfc_test(test_board board/test_board_1p.cpp)
+ntrfc_test(test_board board/test_board_1p.cpp board/test_bus_log.cpp)
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
 # the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest

@@ -13,7 +13,6 @@ namespace {
 template <class Scalar>
 Summary1P run(const Scenario1P& s, Trace1P* trace, std::vector<double>& f_M) {
   Summary1P sum;
-  reset_fixed_overflows();
   Lab1P<Scalar> lab(s);
   if (!lab.ok()) return sum;
   Plant1P& plant = lab.plant();
@@ -45,7 +44,7 @@ Summary1P run(const Scenario1P& s, Trace1P* trace, std::vector<double>& f_M) {
     }
     lab.advance();
   }
-  sum.fixed_overflows = fixed_overflows();
+  sum.fixed_overflows = static_cast<std::uint32_t>(lab.runtime().controller().saturations());
 
   // Steady state of Eq. 8, with the shrinking deadband shifting the force by its half-width.
   const double q = s.op.rate_mps / s.k_F;

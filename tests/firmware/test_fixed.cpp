@@ -2,8 +2,12 @@
 // carried-remainder integration, and Eigen use.
 #include "ntrfc/fixed.hpp"
 
+#include "ntrfc/controller.hpp"
+#include "ntrfc/identity_kinematics.hpp"
+
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -108,3 +112,38 @@ TEST_F(FixedTest, WorksAsAnEigenScalar) {
 }
 
 }  // namespace
+
+// Each controller counts the saturations of its own steps, per step and in total, and a
+// controller on another thread (the tuner runs scenarios on several) sees none of them.
+namespace sat {
+using Controller = ntrfc::NtrfcController<Q20, ntrfc::IdentityKinematics<Q20, 1>>;
+
+long run(double force_N, int steps, std::uint32_t* last_step) {
+  Controller c;
+  Controller::Params p;
+  p.law.K_F(0) = Q20(-2.0);  // 2 m/(N s): 2000 N asks 4000 m/s, beyond Q11.20's 2048
+  p.servo.kP(0) = Q20(500);
+  p.servo.kD(0) = Q20(75);
+  if (c.configure(p) != ntrfc::ConfigStatus::kOk || !c.reset(ntrfc::Joints<Q20, 1>::Zero())) return -1;
+  Controller::Inputs in;
+  Controller::Outputs out;
+  in.master_ok = in.ft_ok = in.joints_ok = true;
+  in.F_S(0) = Q20(force_N);
+  for (int k = 0; k < steps; ++k) c.step(in, out);
+  *last_step = out.saturations;
+  return static_cast<long>(c.saturations());
+}
+}  // namespace sat
+
+TEST(FixedController, SaturationsArePerStepPerControllerAndPerThread) {
+  std::uint32_t last_a = 0, last_b = 0;
+  long total_a = 0, total_b = 0;
+  std::thread a([&] { total_a = sat::run(2000.0, 50, &last_a); });
+  std::thread b([&] { total_b = sat::run(1.0, 50, &last_b); });
+  a.join();
+  b.join();
+  EXPECT_GT(last_a, 0u) << "a saturating step reported no saturation";
+  EXPECT_GE(total_a, 50);
+  EXPECT_EQ(last_b, 0u);
+  EXPECT_EQ(total_b, 0) << "a controller counted another thread's saturations";
+}

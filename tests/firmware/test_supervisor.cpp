@@ -2,6 +2,8 @@
 // 6-axis instance.
 #include "ntrfc/supervisor.hpp"
 
+#include "ntrfc/fixed.hpp"
+
 #include <cmath>
 #include <limits>
 
@@ -94,6 +96,7 @@ const FaultCase kFaults[] = {
     {"joint velocity", [](Sup1::Inputs& i) { i.thetadot_A(0) = 1.6; }, StopReason::kJointVelocityLimit},
     {"following error", [](Sup1::Inputs& i) { i.theta_C(0) = i.theta_A(0) + 0.06; }, StopReason::kServoFollowingError},
     {"contact force", [](Sup1::Inputs& i) { i.F_M(0) = -20.5; }, StopReason::kContactForceLimit},
+    {"fixed-point saturation", [](Sup1::Inputs& i) { i.saturations = 1; }, StopReason::kNumericSaturation},
 };
 
 TEST(Supervisor, EveryFaultStopsAtOnceNamesItsReasonAndNeedsResetAndEnable) {
@@ -120,6 +123,34 @@ TEST(Supervisor, EveryFaultStopsAtOnceNamesItsReasonAndNeedsResetAndEnable) {
     EXPECT_EQ(s.update(in)(0), 0.0) << c.name;  // reset is not enable
     EXPECT_TRUE(s.enable()) << c.name;
   }
+}
+
+// A fixed-point supervisor with its limits left at their defaults (the scalar's largest value)
+// must not saturate its own arithmetic: it would count as the controller's fault otherwise.
+TEST(Supervisor, InFixedPointItsDefaultLimitsSaturateNothing) {
+  using SupQ = Supervisor<Q20, 1, 1>;
+  SupQ s;
+  SupQ::Inputs in;
+  in.xdot_C(0) = Q20(0.1);
+  in.F_S(0) = in.F_M(0) = Q20(-40.0);
+  in.theta_A(0) = in.theta_C(0) = Q20(0.2);
+  in.thetadot_A(0) = Q20(0.005);  // at rest (a still sensor is not frozen)
+  reset_fixed_overflows();
+  bring_to_enabled(s, in);
+  for (int k = 0; k < 1000; ++k) s.update(in);
+  EXPECT_EQ(fixed_overflows(), 0u);
+  EXPECT_EQ(s.state(), SupervisorState::kEnabled);
+  // With limits set, a force beyond one is still found (compared without squaring 40 N).
+  SupQ::Limits l;
+  l.contact_force_max = Q20(30.0);
+  SupQ t(l);
+  SupQ::Inputs quiet = in;
+  quiet.F_M(0) = Q20(0.0);
+  bring_to_enabled(t, quiet);
+  t.update(in);
+  EXPECT_EQ(t.state(), SupervisorState::kFault);
+  EXPECT_EQ(t.last_reason(), StopReason::kContactForceLimit);
+  EXPECT_EQ(fixed_overflows(), 0u);
 }
 
 TEST(Supervisor, StaleSensorAndOverrunsCountTicksInARow) {

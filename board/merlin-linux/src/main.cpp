@@ -22,6 +22,8 @@
 #include <vector>
 
 #include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/board/bus_logger.hpp"
+#include "ntrfc/hal/can/logging_bus.hpp"
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/clock.hpp"
@@ -31,17 +33,21 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
-/// The board's clock (hal/clock.hpp): CLOCK_MONOTONIC, the clock clock_nanosleep sleeps on.
-class MonotonicClock final : public ntrfc::hal::Clock {
+/// A POSIX clock as the HAL's clock (hal/clock.hpp).
+template <clockid_t kId>
+class PosixClock final : public ntrfc::hal::Clock {
  public:
   std::uint64_t now_ns() const override {
     timespec t{};
-    clock_gettime(CLOCK_MONOTONIC, &t);
+    clock_gettime(kId, &t);
     return static_cast<std::uint64_t>(t.tv_sec) * 1000000000ULL + static_cast<std::uint64_t>(t.tv_nsec);
   }
 };
 
-const MonotonicClock g_clock;
+/// The board's clock: CLOCK_MONOTONIC, the clock clock_nanosleep sleeps on.
+const PosixClock<CLOCK_MONOTONIC> g_clock;
+/// Wall-clock time for the bus log's stamps (the kernel stamps received frames the same way).
+const PosixClock<CLOCK_REALTIME> g_wall_clock;
 std::int64_t now_ns() { return static_cast<std::int64_t>(g_clock.now_ns()); }
 
 timespec to_timespec(std::int64_t ns) {
@@ -80,8 +86,8 @@ int main(int argc, char** argv) {
   }
   const board::BoardConfig& cfg = load.config;
 
-  // One socket per device, each filtered to its identifiers; one unfiltered for the log.
-  hal::SocketCanBus amps_bus, ft_bus, master_bus, log_bus;
+  // One socket per device, each filtered to its identifiers.
+  hal::SocketCanBus amps_bus, ft_bus, master_bus;
   struct Open {
     hal::SocketCanBus* bus;
     board::DeviceFilters filters;
@@ -98,30 +104,25 @@ int main(int argc, char** argv) {
     }
     o.bus->set_filters(o.filters.f.data(), o.filters.n);
   }
+  // The bus log: every frame the devices send and receive goes into a lock-free ring, which a
+  // thread of normal priority writes to the files (started before the loop takes SCHED_FIFO, so
+  // that it does not inherit it). The loop touches no file.
   const bool logging = !cfg.log_pcap.empty() || !cfg.log_candump.empty();
-  hal::PcapWriter pcap;
-  std::ofstream candump;
+  static hal::FrameLog frame_log;
+  board::BusLogger logger(frame_log);
+  hal::LoggingCanBus amps_log(amps_bus, frame_log, g_wall_clock), ft_log(ft_bus, frame_log, g_wall_clock),
+      master_log(master_bus, frame_log, g_wall_clock);
   if (logging) {
-    const std::string err = log_bus.open(cfg.can_interface, cfg.rcvbuf_bytes > 0 ? cfg.rcvbuf_bytes : 4 << 20);
+    const std::string err = logger.open(cfg.log_pcap, cfg.log_candump, cfg.can_interface);
     if (!err.empty()) {
-      std::fprintf(stderr, "ntrfc-board: log socket: %s\n", err.c_str());
+      std::fprintf(stderr, "ntrfc-board: %s\n", err.c_str());
       return 1;
     }
-    if (!cfg.log_pcap.empty()) {
-      const std::string perr = pcap.open(cfg.log_pcap);
-      if (!perr.empty()) {
-        std::fprintf(stderr, "ntrfc-board: log.pcap: %s\n", perr.c_str());
-        return 1;
-      }
-    }
-    if (!cfg.log_candump.empty()) {
-      candump.open(cfg.log_candump);
-      if (!candump) {
-        std::fprintf(stderr, "ntrfc-board: log.candump: cannot write %s: %s\n", cfg.log_candump.c_str(), std::strerror(errno));
-        return 1;
-      }
-    }
+    logger.start();
   }
+  hal::CanBus& amps_dev = logging ? static_cast<hal::CanBus&>(amps_log) : amps_bus;
+  hal::CanBus& ft_dev = logging ? static_cast<hal::CanBus&>(ft_log) : ft_bus;
+  hal::CanBus& master_dev = logging ? static_cast<hal::CanBus&>(master_log) : master_bus;
 
   // Real-time set-up: each step says what it could not do, and the board goes on.
   if (cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -138,13 +139,13 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  board::Board1P b(cfg, {amps_bus, ft_bus, master_bus});
+  board::Board1P b(cfg, {amps_dev, ft_dev, master_dev});
   std::fprintf(stderr, "ntrfc-board: %s on %s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.can_interface.c_str(),
                cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
   std::int64_t deadline = now_ns();
-  std::uint64_t overruns = 0, resyncs = 0, logged = 0;
+  std::uint64_t overruns = 0, resyncs = 0;
   std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
   bool last_overran = false;
   const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
@@ -169,17 +170,9 @@ int main(int argc, char** argv) {
         ++resyncs;
       }
     }
-    if (logging) {
-      hal::CanFrame f;
-      for (int guard = 0; guard < 4096 && log_bus.receive(f); ++guard) {
-        if (pcap.is_open()) pcap.write(f);
-        if (candump.is_open()) candump << hal::format_candump(f, cfg.can_interface) << '\n';
-        ++logged;
-      }
-    }
   }
-  pcap.close();
-  if (candump.is_open()) candump.close();
+  logger.stop();
+  const std::uint64_t logged = logger.written(), log_dropped = frame_log.dropped();
 
   const double expected = b.xdot_C() / b.k_F();
   const double mean_f = b.mean_F_M(500);
@@ -188,12 +181,13 @@ int main(int argc, char** argv) {
         "{\"phase\": \"%s\", \"fault\": \"%s\", \"ticks\": %llu, \"running_ticks\": %llu, \"held_steps\": %llu, "
         "\"overruns\": %llu, \"resyncs\": %llu, \"max_wake_late_us\": %.1f, \"max_tick_us\": %.1f, \"sched_fifo\": %s, "
         "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu, "
+        "\"frames_log_dropped\": %llu, "
         "\"supervisor\": \"%s\", \"supervisor_reason\": \"%s\", \"supervisor_transitions\": %u}\n",
         hal::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
         static_cast<unsigned long long>(b.running_ticks()), static_cast<unsigned long long>(b.held_steps()),
         static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(resyncs), max_wake_late_ns * 1e-3,
         max_tick_ns * 1e-3, fifo ? "true" : "false", b.xdot_C(), b.k_F(), mean_f, expected,
-        static_cast<unsigned long long>(logged), to_string(b.supervisor().state()), to_string(b.supervisor().last_reason()),
+        static_cast<unsigned long long>(logged), static_cast<unsigned long long>(log_dropped), to_string(b.supervisor().state()), to_string(b.supervisor().last_reason()),
         b.supervisor().transitions());
   } else {
     std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",

@@ -87,6 +87,9 @@ struct NtrfcOutputs {
   Cartesian<Scalar, NCart> xdot_M = Cartesian<Scalar, NCart>::Zero();  ///< resolved-rate input
   Scalar sigma_min = Scalar(0);  ///< smallest singular value of J_M (estimate), telemetry
   Scalar condition = Scalar(0);  ///< its condition number, telemetry
+  /// Results of this step that saturated (a fixed-point scalar; always 0 in float and double):
+  /// the supervisor stops the arm on one.
+  std::uint32_t saturations = 0;
   StepStatus status = StepStatus::kNotConfigured;
 };
 
@@ -151,6 +154,29 @@ class NtrfcController {
 
   /// One control tick. Bounded time, no allocation.
   void step(const Inputs& in, Outputs& out) {
+    if constexpr (SaturationCounter<Scalar>::kCounts) {
+      const std::uint32_t before = SaturationCounter<Scalar>::read();
+      step_core(in, out);
+      out.saturations = SaturationCounter<Scalar>::read() - before;
+      saturations_ += out.saturations;
+    } else {
+      step_core(in, out);
+    }
+  }
+
+  const Params& params() const { return params_; }
+  const JointVec& theta_C() const { return theta_C_; }
+  bool armed() const { return armed_; }
+  /// Saturations of this controller's steps since it was constructed.
+  std::uint64_t saturations() const { return saturations_; }
+  /// Tare the F/T sensor at the current pose, averaging the next `ticks` readings.
+  void request_tare(std::uint16_t ticks) { fma_.request_tare(ticks); }
+  const WrenchConditioner<Scalar, kCart>& fma() const { return fma_; }
+  Kinematics& kinematics() { return kin_; }
+  const Kinematics& kinematics() const { return kin_; }
+
+ private:
+  void step_core(const Inputs& in, Outputs& out) {
     out.thetadot_C.setZero();
     out.xdot_F.setZero();
     out.xdot_M.setZero();
@@ -237,16 +263,6 @@ class NtrfcController {
     out.status = StepStatus::kRunning;
   }
 
-  const Params& params() const { return params_; }
-  const JointVec& theta_C() const { return theta_C_; }
-  bool armed() const { return armed_; }
-  /// Tare the F/T sensor at the current pose, averaging the next `ticks` readings.
-  void request_tare(std::uint16_t ticks) { fma_.request_tare(ticks); }
-  const WrenchConditioner<Scalar, kCart>& fma() const { return fma_; }
-  Kinematics& kinematics() { return kin_; }
-  const Kinematics& kinematics() const { return kin_; }
-
- private:
   /// No new motion: theta_C stays where it is and the servo holds it. With untrustworthy joint
   /// readings the effort is zero rather than computed from them.
   /// After a hold the next motion starts from rest (the rate limits ramp it up again).
@@ -275,6 +291,7 @@ class NtrfcController {
   JointVec thetadot_prev_ = JointVec::Zero();  ///< the joint rates last tick (acceleration limit)
   bool accel_primed_ = false;
   bool limit_speed_ = false, limit_change_ = false, limit_accel_ = false;
+  std::uint64_t saturations_ = 0;
   bool configured_ = false;
   bool armed_ = false;
 };

@@ -4,9 +4,10 @@
 //   Fixed<F>   value = raw / 2^F      range [-2^(31-F), 2^(31-F) - 2^-F]   resolution 2^-F
 //
 // Every result that does not fit saturates to the range and increments one overflow counter
-// (fixed_overflows(), shared by all F) that the supervisor reads; division by zero saturates
-// and counts too. There is no NaN: is_finite() is always true, and a saturated value is the
-// fault signal instead. Usable as an Eigen scalar (NumTraits below) for the fixed-size vectors
+// (fixed_overflows(), shared by all F, one per thread on a hosted build); division by zero
+// saturates and counts too. The controller counts the saturations of each of its steps from it
+// (SaturationCounter, NtrfcOutputs::saturations) and the supervisor stops the arm on one. There
+// is no NaN: is_finite() is always true, and a saturation is the fault signal instead. Usable as an Eigen scalar (NumTraits below) for the fixed-size vectors
 // of the core. No heap, no exceptions, constant-time operations.
 #pragma once
 
@@ -21,9 +22,15 @@
 
 namespace ntrfc {
 
-/// Saturations since start (or the last reset_fixed_overflows()), over every Fixed<F>.
+/// Saturations since start (or the last reset_fixed_overflows()) over every Fixed<F>, counted per
+/// thread where there are threads (the tuner runs scenarios on several at once): each thread's
+/// controllers see their own. On bare metal (one thread of control) a plain counter.
 inline std::uint32_t& fixed_overflows() {
+#if defined(__linux__) || defined(__APPLE__)
+  thread_local std::uint32_t count = 0;
+#else
   static std::uint32_t count = 0;
+#endif
   return count;
 }
 inline void reset_fixed_overflows() { fixed_overflows() = 0; }
@@ -194,6 +201,12 @@ Vec<Fixed<F>, N> integrate_rate(const Vec<Fixed<F>, N>& theta, const Vec<Fixed<F
 /// the FMA path and the joint servo; Q15.16 for comparison.
 using Q20 = Fixed<20>;
 using Q16 = Fixed<16>;
+
+template <int F>
+struct SaturationCounter<Fixed<F>> {
+  static constexpr bool kCounts = true;
+  static std::uint32_t read() { return fixed_overflows(); }
+};
 
 }  // namespace ntrfc
 

@@ -61,6 +61,7 @@ enum class StopReason : std::uint8_t {
   kJointVelocityLimit,
   kContactForceLimit,
   kContactMomentLimit,
+  kNumericSaturation,
   kCount
 };
 
@@ -103,6 +104,7 @@ constexpr const char* to_string(StopReason r) {
     case StopReason::kJointVelocityLimit: return "joint velocity limit";
     case StopReason::kContactForceLimit: return "contact force limit";
     case StopReason::kContactMomentLimit: return "contact moment limit";
+    case StopReason::kNumericSaturation: return "fixed-point saturation in the controller";
     case StopReason::kCount: break;
   }
   return "?";
@@ -154,6 +156,7 @@ struct SupervisorInputs {
   BusCondition bus = BusCondition::kErrorActive;
   bool overran = false;         ///< the last tick missed its deadline
   bool estop = false;           ///< emergency-stop input asserted
+  std::uint32_t saturations = 0;  ///< results the controller's last step saturated (fixed point)
 };
 
 template <class Scalar, int NCart, int NJoint>
@@ -256,6 +259,8 @@ class Supervisor {
   StopReason check_faults(const Inputs& in) {
     if (!all_finite(in.xdot_C) || !all_finite(in.F_S) || !all_finite(in.theta_A) || !all_finite(in.thetadot_A))
       return StopReason::kNonFiniteInput;
+    // A fixed-point scalar has no NaN: a saturated result is its fault signal.
+    if (in.saturations > 0) return StopReason::kNumericSaturation;
     switch (in.servo) {
       case ServoCondition::kHeartbeatLost: return StopReason::kServoHeartbeatLost;
       case ServoCondition::kEmcy: return StopReason::kServoEmcy;

@@ -33,6 +33,15 @@ using Joints = Vec<Scalar, NJoint>;
 inline bool is_finite(float x) { return std::isfinite(x); }
 inline bool is_finite(double x) { return std::isfinite(x); }
 
+/// The saturations a scalar type has counted on this thread so far (a counter that only grows;
+/// differences of two reads count what happened between them). Float and double never saturate;
+/// a saturating fixed-point type specialises it (fixed.hpp).
+template <class Scalar>
+struct SaturationCounter {
+  static constexpr bool kCounts = false;
+  static std::uint32_t read() { return 0; }
+};
+
 /// Square root of a core scalar: std::sqrt for float and double, the scalar's own (found by
 /// argument-dependent lookup) for a fixed-point type.
 template <class Scalar>

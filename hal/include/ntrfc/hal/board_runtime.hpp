@@ -347,6 +347,7 @@ class BoardRuntime {
     si.bus = dev_.bus ? dev_.bus->condition() : BusCondition::kErrorActive;
     si.overran = ctx.overran;
     si.estop = dev_.master.estop();
+    si.saturations = rec_.out.saturations;
     rec_.xdot_C_operator = in.xdot_C;
     in.xdot_C = sup_.update(si);
 
