@@ -18,6 +18,17 @@ if(NOT NTRFC_BARE_METAL)
   target_compile_options(ntrfc_can_log PRIVATE -Wall -Wextra -Wshadow -Wconversion)
 endif()
 
+# The one config schema (host code, toml++): the board config and the scenario formats are read,
+# overridden, validated and documented from their declarations. Shared by the Linux board and
+# host-sim (whose station answers on the bus the board's config describes).
+if(NOT NTRFC_BARE_METAL)
+  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp)
+  add_library(ntrfc::config ALIAS ntrfc_config)
+  target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(ntrfc_config PRIVATE tomlplusplus::tomlplusplus)
+  target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
+endif()
+
 # The Linux SocketCAN transport (Linux board and host).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_library(ntrfc_socketcan STATIC src/socketcan.cpp)

@@ -7,12 +7,11 @@ add_library(ntrfc_sim STATIC
   src/run_1p.cpp
   src/tune_1p.cpp
   src/report_io.cpp
-  src/station_1p.cpp
-  src/toml_overrides.cpp)
+  src/station_1p.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp)
-target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::board_linux Eigen3::Eigen
-                      PRIVATE tomlplusplus::tomlplusplus Threads::Threads)
+target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::config Eigen3::Eigen
+                      PRIVATE Threads::Threads)
 target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
 
 # The desktop's programs; a cross build (the aarch64 board) needs only the library, for its tests.
@@ -40,7 +39,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_include_directories(ntrfc_sim6 PUBLIC include)
   ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/run_6dof.cpp)
   target_include_directories(ntrfc_sim6 SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
-  target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY} PRIVATE tomlplusplus::tomlplusplus)
+  target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY})
   target_compile_options(ntrfc_sim6 PRIVATE -Wall -Wextra -Wshadow)
 
   add_executable(ntrfc-6dof src/main_6dof.cpp)

@@ -1,15 +1,18 @@
 # Unit and scenario tests (GoogleTest under ctest), mirroring the source tree.
 include(GoogleTest)
 
+# One executable a layer: ntrfc_test(NAME LIBS lib... SOURCES file...). The firmware's suite links
+# only the firmware; each suite links the layer it tests and what that layer sits on.
 function(ntrfc_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE ntrfc_sim GTest::gtest GTest::gtest_main)
+  cmake_parse_arguments(T "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Wshadow)
   target_compile_definitions(${name} PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
-ntrfc_test(test_firmware
+ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_deadband.cpp
   firmware/test_ntrfc_law.cpp
   firmware/test_joint_servo.cpp
@@ -19,19 +22,23 @@ ntrfc_test(test_firmware
   firmware/test_numerics.cpp
   firmware/test_fixed.cpp
   firmware/test_fixed_6dof.cpp
-  firmware/test_supervisor.cpp)
+  firmware/test_supervisor.cpp
+  firmware/test_controller_6dof.cpp)
+target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
 
-ntrfc_test(test_hal hal/test_board_runtime.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
+# The HAL against the protocol-level emulators of host-sim (header-only: the drive, the ATI board).
+ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
+           hal/test_board_runtime.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
-target_link_libraries(test_hal PRIVATE ntrfc::can_log ntrfc::socketcan)
+target_include_directories(test_hal PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware). Debian
 # ships KDL for the build machine only: not in cross builds; not under the sanitizers either (the
 # same kinematics run there through the controller suites; this one is a slow build for them).
 if(NTRFC_HOST_TOOLS AND NOT NTRFC_SANITIZE)
   find_package(orocos_kdl REQUIRED)
-  ntrfc_test(test_kinematics_kdl firmware/test_kinematics_kdl.cpp firmware/test_controller_6dof.cpp)
+  ntrfc_test(test_kinematics_kdl LIBS ntrfc::firmware SOURCES firmware/test_kinematics_kdl.cpp)
   target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
 endif()
@@ -39,7 +46,7 @@ endif()
 # The simulation's own suites: on the desktop. A cross build (the aarch64 Linux board) runs the
 # suites of the code that ships on it: firmware, HAL and board (and keeps its build short).
 if(NOT CMAKE_CROSSCOMPILING)
-  ntrfc_test(test_host_sim
+  ntrfc_test(test_host_sim LIBS ntrfc_sim SOURCES
     host-sim/test_plant_1p.cpp
     host-sim/test_metrics.cpp
     host-sim/test_stability_1p.cpp
@@ -48,25 +55,25 @@ if(NOT CMAKE_CROSSCOMPILING)
     host-sim/test_fixed_budget_1p.cpp)
 
   # Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
-  ntrfc_test(test_fault_injection board/test_fault_injection_1p.cpp)
+  ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_sim SOURCES board/test_fault_injection_1p.cpp)
 
   # The control step allocates nothing after initialisation: counted through malloc hooks, which
   # the sanitizers' own allocators would hide, so only in the plain build.
   if(NOT NTRFC_SANITIZE)
-    ntrfc_test(test_no_alloc host-sim/test_no_alloc.cpp support/alloc_counter.cpp)
+    ntrfc_test(test_no_alloc LIBS ntrfc_sim SOURCES host-sim/test_no_alloc.cpp support/alloc_counter.cpp)
     # The 6-dof step, also under Eigen's runtime guard (its asserts need NDEBUG off).
-    ntrfc_test(test_no_alloc_6dof firmware/test_no_alloc_6dof.cpp support/alloc_counter.cpp)
+    ntrfc_test(test_no_alloc_6dof LIBS ntrfc::firmware SOURCES firmware/test_no_alloc_6dof.cpp support/alloc_counter.cpp)
     target_compile_definitions(test_no_alloc_6dof PRIVATE EIGEN_RUNTIME_NO_MALLOC)
     target_compile_options(test_no_alloc_6dof PRIVATE -UNDEBUG)
   endif()
 
   # The Cortex-M self-test's 1P plant against host-sim's (the image runs it on the target).
-  ntrfc_test(test_cortex_m_host cortex-m/test_plant_1p_lite.cpp)
+  ntrfc_test(test_cortex_m_host LIBS ntrfc_sim SOURCES cortex-m/test_plant_1p_lite.cpp)
   target_include_directories(test_cortex_m_host PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/include)
 endif()
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
-ntrfc_test(test_board board/test_board_1p.cpp board/test_bus_log.cpp)
+ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_sim SOURCES board/test_board_1p.cpp board/test_bus_log.cpp)
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
 # the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest
@@ -114,12 +121,9 @@ endif()
 
 # The 6-dof laboratory on MuJoCo (issue 4): desktop builds only.
 if(NOT CMAKE_CROSSCOMPILING)
-  ntrfc_test(test_sim_6dof host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
-  target_link_libraries(test_sim_6dof PRIVATE ntrfc_sim6)
+  ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 ntrfc::board_linux SOURCES host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
   # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
-  ntrfc_test(test_fault_injection_6dof host-sim/test_fault_injection_6dof.cpp)
-  target_link_libraries(test_fault_injection_6dof PRIVATE ntrfc_sim6)
+  ntrfc_test(test_fault_injection_6dof LIBS ntrfc_sim6 SOURCES host-sim/test_fault_injection_6dof.cpp)
   # Every field of every config and scenario file refuses bad values in one line (issue 7).
-  ntrfc_test(test_every_field host-sim/test_every_field.cpp)
-  target_link_libraries(test_every_field PRIVATE ntrfc_sim6 tomlplusplus::tomlplusplus)
+  ntrfc_test(test_every_field LIBS ntrfc_sim6 tomlplusplus::tomlplusplus SOURCES host-sim/test_every_field.cpp)
 endif()

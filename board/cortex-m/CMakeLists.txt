@@ -36,17 +36,17 @@ function(ntrfc_cm_image name flash_kib)
 endfunction()
 
 ntrfc_cm_image(ntrfc-cm-selftest ${NTRFC_CM_SELFTEST_FLASH_KIB} src/selftest.cpp)
-target_include_directories(ntrfc-cm-selftest PRIVATE vectors ${PROJECT_SOURCE_DIR}/tools/bench)
+target_include_directories(ntrfc-cm-selftest PRIVATE vectors)
 ntrfc_cm_image(ntrfc-cm-bench ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
-target_include_directories(ntrfc-cm-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_include_directories(ntrfc-cm-bench PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}")
 # The fixed-point core's images: the shipped Q11.20 design as the boards would flash it, the 1P
 # board (its step and board tick) and the arm (its step, geometry and solve in float).
 ntrfc_cm_image(ntrfc-cm-bench-q20 ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
-target_include_directories(ntrfc-cm-bench-q20 PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_include_directories(ntrfc-cm-bench-q20 PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench-q20 PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=1)
 ntrfc_cm_image(ntrfc-cm-bench-q20-6dof ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
-target_include_directories(ntrfc-cm-bench-q20-6dof PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+target_include_directories(ntrfc-cm-bench-q20-6dof PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench-q20-6dof PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=2)
 ntrfc_cm_image(ntrfc-cm-heap-probe ${NTRFC_CM_FLASH_KIB} src/heap_probe.cpp)
 

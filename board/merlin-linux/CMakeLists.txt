@@ -1,10 +1,10 @@
-# The Linux controller board: config loader and 1P runtime (platform-independent, tested
+# The Linux controller board: the 1P composition and the bus logger (platform-independent, tested
 # in-process), and ntrfc-board (SocketCAN, SCHED_FIFO, mlockall, clock_nanosleep).
-add_library(ntrfc_board_linux STATIC src/board_config.cpp src/board_1p.cpp src/bus_logger.cpp)
+add_library(ntrfc_board_linux STATIC src/board_1p.cpp src/bus_logger.cpp)
 add_library(ntrfc::board_linux ALIAS ntrfc_board_linux)
 target_include_directories(ntrfc_board_linux PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::hal ntrfc::can_log Threads::Threads PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::hal ntrfc::config ntrfc::can_log Threads::Threads)
 target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
 
 add_executable(ntrfc-board src/main.cpp)

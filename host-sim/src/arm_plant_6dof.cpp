@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "ntrfc/board/one_line.hpp"
+#include "ntrfc/config/schema.hpp"
 #include "ntrfc/robots.hpp"
 
 namespace ntrfc::sim {
@@ -229,7 +229,7 @@ std::string ArmPlant6::load(const Scenario6& s) {
   char err[1000] = "";
   m_ = mj_loadXML(name, vfs.get(), err, sizeof err);
   mj_deleteVFS(vfs.get());
-  if (!m_) return board::one_line(std::string("MuJoCo: ") + err);
+  if (!m_) return config::one_line(std::string("MuJoCo: ") + err);
   d_ = mj_makeData(m_);
 
   for (int i = 0; i < 6; ++i) {

@@ -12,7 +12,7 @@
 #include <cstdio>
 #include <string>
 
-#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
     return usage();
   }
   if (board_path.empty() || scenario_path.empty()) return usage();
-  const board::BoardConfigLoad bl = board::load_board_config(board_path);
+  const config::BoardConfigLoad bl = config::load_board_config(board_path);
   if (!bl.ok) {
     std::fprintf(stderr, "ntrfc-sim: %s\n", bl.error.c_str());
     return 2;
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ntrfc-sim: %s\n", sl.error.c_str());
     return 2;
   }
-  const board::BoardConfig& cfg = bl.config;
+  const config::BoardConfig& cfg = bl.config;
   if (iface.empty()) iface = cfg.can_interface;
 
   hal::SocketCanBus drive_bus, ft_bus, master_bus;

@@ -3,191 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 
-#include <toml++/toml.h>
 
-#include "ntrfc/board/one_line.hpp"
-#include "toml_overrides.hpp"
+#include "ntrfc/config/schema.hpp"
 
 namespace ntrfc::sim {
 namespace {
 
+using config::Range;
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kKF = kMetrePerInch / kNewtonPerLbf;  // in/(lbf s) -> m/(N s)
-
-using Check = const char* (*)(double);
-const char* positive(double v) { return v > 0 ? nullptr : "must be > 0"; }
-const char* non_negative(double v) { return v >= 0 ? nullptr : "must be >= 0"; }
-const char* non_positive(double v) { return v <= 0 ? nullptr : "must be <= 0 (K_F > 0 is unstable, paper Eq. 9)"; }
-const char* any(double) { return nullptr; }
-
-// One field of the file: numbers (count of them, and the factor from the file's unit to SI),
-// a list of any length, a word from a set, a flag or an integer.
-struct Field {
-  const char* section;
-  const char* key;
-  double* (*num)(Scenario6&) = nullptr;  // first of `count` numbers
-  int count = 1;
-  double to_si = 1;
-  Check check = any;
-  bool (*text)(Scenario6&, const std::string&) = nullptr;
-  const char* choices = nullptr;
-  bool* (*flag)(Scenario6&) = nullptr;
-  std::vector<double>* (*list)(Scenario6&) = nullptr;
-  long long (*integer)(Scenario6&, long long) = nullptr;  // stores, returns the stored value
-};
-
-Field num(const char* sec, const char* key, double* (*f)(Scenario6&), Check c, double si = 1, int count = 1) {
-  Field x{sec, key};
-  x.num = f;
-  x.check = c;
-  x.to_si = si;
-  x.count = count;
-  return x;
-}
-
-#define N1(sec, key, member, check) num(sec, key, [](Scenario6& s) { return &s.member; }, check)
-#define NU(sec, key, member, check, si) num(sec, key, [](Scenario6& s) { return &s.member; }, check, si)
-#define A3(sec, key, member, check, si) num(sec, key, [](Scenario6& s) { return s.member.data(); }, check, si, 3)
-#define A6(sec, key, member, check, si) num(sec, key, [](Scenario6& s) { return s.member.data(); }, check, si, 6)
-
-const std::vector<Field>& fields() {
-  static const std::vector<Field> f = [] {
-    std::vector<Field> v = {
-        N1("run", "control_rate", control_rate_hz, positive),
-        N1("run", "duration", duration_s, positive),
-        N1("run", "physics_step", physics_step_s, positive),
-        A6("arm", "start_q_deg", start_q_rad, any, kDeg),
-        A6("arm", "armature_kgm2", armature_kgm2, non_negative, 1),
-        A6("arm", "joint_damping_Nms", joint_damping_Nms, non_negative, 1),
-        A6("arm", "joint_friction_Nm", joint_friction_Nm, non_negative, 1),
-        A3("tool", "xyz_m", tool_xyz_m, any, 1),
-        A3("tool", "rpy_deg", tool_rpy_rad, any, kDeg),
-        N1("tool", "holder_mass_kg", holder_mass_kg, positive),
-        N1("tool", "peg_mass_kg", peg_mass_kg, positive),
-        N1("tool", "peg_length_m", peg_length_m, positive),
-        N1("tool", "peg_diameter_m", peg_diameter_m, positive),
-        N1("tool", "spring_N_per_m", spring_N_per_m, positive),
-        N1("tool", "spring_damping_Ns_per_m", spring_damping_Ns_per_m, non_negative),
-        N1("tool", "spring_travel_m", spring_travel_m, positive),
-        N1("ft", "noise_N", noise_N, non_negative),
-        N1("ft", "noise_Nm", noise_Nm, non_negative),
-        A3("ft", "bias_N", bias_N, any, 1),
-        A3("ft", "bias_Nm", bias_Nm, any, 1),
-        N1("ft", "counts_per_N", counts_per_N, non_negative),
-        N1("ft", "counts_per_Nm", counts_per_Nm, non_negative),
-        N1("servo", "bandwidth_hz", bandwidth_hz, positive),
-        N1("servo", "damping_ratio", damping_ratio, positive),
-        A6("servo", "velocity_limit_deg_s", velocity_limit_rad_s, positive, kDeg),
-        A6("servo", "torque_limit_Nm", torque_limit_Nm, positive, 1),
-        NU("servo", "following_error_deg", following_error_rad, positive, kDeg),
-        A6("servo", "kP_Nm_per_rad", kP_Nm_per_rad, non_negative, 1),
-        A6("servo", "kD_Nms_per_rad", kD_Nms_per_rad, non_negative, 1),
-        A3("ntrfc", "K_F_lin_in_per_lbf_s", K_F_lin_m_per_Ns, non_positive, kKF),
-        A3("ntrfc", "K_F_ang_rad_per_Nms", K_F_ang_rad_per_Nms, non_positive, 1),
-        N1("ntrfc", "deadband_N", deadband_N, non_negative),
-        N1("ntrfc", "deadband_Nm", deadband_Nm, non_negative),
-        N1("ntrfc", "lowpass_hz", lowpass_hz, non_negative),
-        N1("ntrfc", "sigma_threshold", sigma_threshold, positive),
-        N1("ntrfc", "lambda_max", lambda_max, non_negative),
-        A3("operator", "linear_in_per_s", linear_m_per_s, any, kMetrePerInch),
-        A3("operator", "linear_start_s", linear_start_s, non_negative, 1),
-        A3("operator", "angular_deg_per_s", angular_rad_per_s, any, kDeg),
-        A3("operator", "angular_start_s", angular_start_s, non_negative, 1),
-        N1("operator", "ramp_s", ramp_s, non_negative),
-        N1("operator", "hold_s", hold_s, non_negative),
-        N1("phantom", "scale_per_s", phantom_scale_per_s, positive),
-        N1("phantom", "reflect_scale", reflect_scale, non_negative),
-        N1("phantom", "hand_N_per_m", hand_N_per_m, positive),
-        N1("phantom", "hand_damping_Ns_per_m", hand_damping_Ns_per_m, non_negative),
-        N1("phantom", "stylus_mass_kg", stylus_mass_kg, positive),
-        A3("environment", "corner_gap_m", corner_gap_m, non_negative, 1),
-        N1("environment", "contact_timeconst_s", contact_timeconst_s, positive),
-        N1("environment", "contact_dampratio", contact_dampratio, positive),
-        N1("environment", "friction", friction, non_negative),
-        N1("environment", "hole_depth_m", hole_depth_m, positive),
-        N1("environment", "approach_gap_m", approach_gap_m, non_negative),
-        N1("environment", "misalign_deg", misalign_deg, any),
-        N1("environment", "offset_m", offset_m, any),
-        N1("supervisor", "contact_force_max_N", contact_force_max_N, positive),
-        N1("supervisor", "contact_moment_max_Nm", contact_moment_max_Nm, positive),
-        N1("supervisor", "master_timeout_ms", master_timeout_ms, positive),
-        N1("supervisor", "hold_ramp_ms", hold_ramp_ms, positive),
-        N1("supervisor", "ft_frozen_ms", ft_frozen_ms, positive),
-        N1("supervisor", "ft_range_N", ft_range_N, positive),
-        N1("supervisor", "ft_range_Nm", ft_range_Nm, positive),
-        N1("supervisor", "following_error_deg", sup_following_error_deg, positive),
-    };
-    Field x{"run", "scalar"};
-    x.text = [](Scenario6& s, const std::string& w) {
-      if (w == "double") s.scalar = ScalarKind::kDouble;
-      else if (w == "float") s.scalar = ScalarKind::kFloat;
-      else return false;
-      return true;
-    };
-    x.choices = "\"double\" or \"float\"";
-    v.push_back(x);
-    x = Field{"run", "seed"};
-    x.integer = [](Scenario6& s, long long n) { s.seed = static_cast<std::uint64_t>(n); return n; };
-    v.push_back(x);
-    x = Field{"ft", "tare"};
-    x.flag = [](Scenario6& s) { return &s.tare; };
-    v.push_back(x);
-    x = Field{"servo", "mode"};
-    x.text = [](Scenario6& s, const std::string& w) {
-      if (w == "csp") s.servo_mode = ServoMode::kCsp;
-      else if (w == "torque") s.servo_mode = ServoMode::kTorque;
-      else return false;
-      return true;
-    };
-    x.choices = "\"csp\" or \"torque\"";
-    v.push_back(x);
-    x = Field{"ntrfc", "payload_compensation"};
-    x.flag = [](Scenario6& s) { return &s.payload_compensation; };
-    v.push_back(x);
-    x = Field{"operator", "master"};
-    x.text = [](Scenario6& s, const std::string& w) {
-      if (w == "scripted") s.master = MasterKind::kScripted;
-      else if (w == "phantom") s.master = MasterKind::kPhantom;
-      else return false;
-      return true;
-    };
-    x.choices = "\"scripted\" or \"phantom\"";
-    v.push_back(x);
-    x = Field{"environment", "kind"};
-    x.text = [](Scenario6& s, const std::string& w) {
-      if (w == "none") s.environment = Environment6::kNone;
-      else if (w == "corner") s.environment = Environment6::kCorner;
-      else if (w == "hole") s.environment = Environment6::kHole;
-      else return false;
-      return true;
-    };
-    x.choices = "\"none\", \"corner\" or \"hole\"";
-    v.push_back(x);
-    x = Field{"environment", "hole_clearance_m"};
-    x.list = [](Scenario6& s) { return &s.hole_clearance_m; };
-    v.push_back(x);
-    x = Field{"supervisor", "ft_stale_ticks"};
-    x.integer = [](Scenario6& s, long long n) { s.ft_stale_ticks = static_cast<int>(std::min(n, 60001LL)); return n; };
-    v.push_back(x);
-    x = Field{"supervisor", "overruns_in_row"};
-    x.integer = [](Scenario6& s, long long n) { s.overruns_in_row = static_cast<int>(std::min(n, 60001LL)); return n; };
-    v.push_back(x);
-    x = Field{"environment", "hole_index"};
-    x.integer = [](Scenario6& s, long long n) { s.hole_index = static_cast<int>(n); return static_cast<long long>(s.hole_index); };
-    v.push_back(x);
-    return v;
-  }();
-  return f;
-}
-
-#undef N1
-#undef NU
-#undef A3
-#undef A6
-
-std::string name_of(const Field& f) { return std::string(f.section) + "." + f.key; }
 
 std::string fmt(double v) {
   char b[64];
@@ -195,66 +20,98 @@ std::string fmt(double v) {
   return b;
 }
 
-std::string read_number(const toml::node& node, const Field& f, double& out) {
-  if (!node.is_integer() && !node.is_floating_point()) return "must be a number";
-  const double v = node.value<double>().value_or(NAN);
-  if (!std::isfinite(v)) return "must be finite (got " + fmt(v) + ")";
-  if (const char* why = f.check(v)) return std::string(why) + " (got " + fmt(v) + ")";
-  out = v * f.to_si;
-  return "";
-}
-
-// Reads one field from its node into s. "" on success, otherwise the reason.
-std::string read_field(const Field& f, const toml::node& node, Scenario6& s) {
-  if (f.num && f.count == 1) return read_number(node, f, *f.num(s));
-  if (f.num) {
-    const toml::array* a = node.as_array();
-    if (!a || static_cast<int>(a->size()) != f.count)
-      return "must be an array of " + std::to_string(f.count) + " numbers";
-    for (int i = 0; i < f.count; ++i) {
-      const std::string why = read_number(*a->get(static_cast<size_t>(i)), f, f.num(s)[i]);
-      if (!why.empty()) return "element " + std::to_string(i) + " " + why;
-    }
-    return "";
-  }
-  if (f.list) {
-    const toml::array* a = node.as_array();
-    if (!a || a->empty() || a->size() > 8) return "must be an array of 1 to 8 numbers";
-    std::vector<double>& out = *f.list(s);
-    out.assign(a->size(), 0);
-    for (size_t i = 0; i < a->size(); ++i) {
-      Field g = f;
-      g.check = positive;
-      const std::string why = read_number(*a->get(i), g, out[i]);
-      if (!why.empty()) return "element " + std::to_string(i) + " " + why;
-    }
-    return "";
-  }
-  if (f.flag) {
-    if (!node.is_boolean()) return "must be true or false";
-    *f.flag(s) = node.value<bool>().value_or(false);
-    return "";
-  }
-  if (f.integer) {
-    if (!node.is_integer()) return "must be an integer";
-    const long long n = node.value<long long>().value_or(-1);
-    if (n < 0 || n > 0x7fffffff) return "must be in 0..2147483647 (got " + std::to_string(n) + ")";
-    f.integer(s, n);
-    return "";
-  }
-  if (!node.is_string()) return std::string("must be a string: ") + f.choices;
-  const std::string v = node.value<std::string>().value_or("");
-  if (!f.text(s, v)) return std::string("must be ") + f.choices + " (got \"" + v + "\")";
-  return "";
+config::Schema<Scenario6> make_schema() {
+  using S = Scenario6;
+  config::Schema<S> s("6-dof scenario");
+  const Range pos = Range::positive(), nonneg = Range::non_negative(), any = Range::any();
+  s.number("run", "control_rate", &S::control_rate_hz, "Hz", pos, "control rate");
+  s.number("run", "duration", &S::duration_s, "s", pos, "simulated time");
+  s.number("run", "physics_step", &S::physics_step_s, "s", pos, "MuJoCo step; divides the control period");
+  s.choice("run", "scalar", &S::scalar, {"double", "float"}, "the firmware core's scalar (the 6-dof fixed-point path is not run here)");
+  s.integer("run", "seed", &S::seed, 0, 2147483647, "", "the sensor noise's seed");
+  s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg);
+  s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint");
+  s.array("arm", "joint_damping_Nms", &S::joint_damping_Nms, "N m s", nonneg, "viscous friction B G^2 per joint");
+  s.array("arm", "joint_friction_Nm", &S::joint_friction_Nm, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)");
+  s.array("tool", "xyz_m", &S::tool_xyz_m, "m", any, "tool point (peg tip centre) in the flange frame");
+  s.array("tool", "rpy_deg", &S::tool_rpy_rad, "deg", any, "tool orientation in the flange frame; its X is the peg's axis", kDeg);
+  s.number("tool", "holder_mass_kg", &S::holder_mass_kg, "kg", pos, "the L-shaped holder");
+  s.number("tool", "peg_mass_kg", &S::peg_mass_kg, "kg", pos, "the peg");
+  s.number("tool", "peg_length_m", &S::peg_length_m, "m", pos, "the peg's length");
+  s.number("tool", "peg_diameter_m", &S::peg_diameter_m, "m", pos, "the peg's diameter");
+  s.number("tool", "spring_N_per_m", &S::spring_N_per_m, "N/m", pos, "the peg's spring along X");
+  s.number("tool", "spring_damping_Ns_per_m", &S::spring_damping_Ns_per_m, "N s/m", nonneg, "its damping");
+  s.number("tool", "spring_travel_m", &S::spring_travel_m, "m", pos, "its travel each way");
+  s.number("ft", "noise_N", &S::noise_N, "N", nonneg, "white noise per force axis (standard deviation)");
+  s.number("ft", "noise_Nm", &S::noise_Nm, "N m", nonneg, "white noise per moment axis");
+  s.array("ft", "bias_N", &S::bias_N, "N", any, "force bias");
+  s.array("ft", "bias_Nm", &S::bias_Nm, "N m", any, "moment bias");
+  s.number("ft", "counts_per_N", &S::counts_per_N, "counts/N", nonneg, "quantisation (0: none)");
+  s.number("ft", "counts_per_Nm", &S::counts_per_Nm, "counts/(N m)", nonneg, "quantisation (0: none)");
+  s.flag("ft", "tare", &S::tare, "tare at the start (removes the bias and the payload's static reading)");
+  s.choice("servo", "mode", &S::servo_mode, {"csp", "torque"}, "position-mode amplifiers, or the firmware's PD through torque commands");
+  s.number("servo", "bandwidth_hz", &S::bandwidth_hz, "Hz", pos, "CSP position loop bandwidth");
+  s.number("servo", "damping_ratio", &S::damping_ratio, "", pos, "CSP position loop damping");
+  s.array("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, "deg/s", pos, "joint rate limits", kDeg);
+  s.array("servo", "torque_limit_Nm", &S::torque_limit_Nm, "N m", pos, "amplifier torque limits");
+  s.number("servo", "following_error_deg", &S::following_error_rad, "deg", pos, "the amplifiers' own following-error fault", kDeg);
+  s.array("servo", "kP_Nm_per_rad", &S::kP_Nm_per_rad, "N m/rad", nonneg, "the firmware's PD (torque mode)");
+  s.array("servo", "kD_Nms_per_rad", &S::kD_Nms_per_rad, "N m s/rad", nonneg, "the firmware's PD (torque mode)");
+  s.array("ntrfc", "K_F_lin_in_per_lbf_s", &S::K_F_lin_m_per_Ns, "in/(lbf s)",
+          Range::non_positive("(K_F > 0 is unstable, paper Eq. 9)"), "FMA gain on the forces", kKF);
+  s.array("ntrfc", "K_F_ang_rad_per_Nms", &S::K_F_ang_rad_per_Nms, "rad/(N m s)",
+          Range::non_positive("(K_F > 0 is unstable, paper Eq. 9)"), "FMA gain on the moments");
+  s.number("ntrfc", "deadband_N", &S::deadband_N, "N", nonneg, "F/T deadband on the forces");
+  s.number("ntrfc", "deadband_Nm", &S::deadband_Nm, "N m", nonneg, "F/T deadband on the moments");
+  s.number("ntrfc", "lowpass_hz", &S::lowpass_hz, "Hz", nonneg, "FMA low-pass corner (0: off)");
+  s.number("ntrfc", "sigma_threshold", &S::sigma_threshold, "", pos, "damped least squares below this sigma_min");
+  s.number("ntrfc", "lambda_max", &S::lambda_max, "", nonneg, "the largest damping");
+  s.flag("ntrfc", "payload_compensation", &S::payload_compensation, "subtract the holder's and the peg's weight");
+  s.choice("operator", "master", &S::master, {"scripted", "phantom"}, "the script as written, or a PHANToM-like master held by a hand");
+  s.array("operator", "linear_in_per_s", &S::linear_m_per_s, "in/s", any, "commanded rate per axis of {M}", kMetrePerInch);
+  s.array("operator", "linear_start_s", &S::linear_start_s, "s", nonneg, "when each ramp starts");
+  s.array("operator", "angular_deg_per_s", &S::angular_rad_per_s, "deg/s", any, "commanded angular rate per axis", kDeg);
+  s.array("operator", "angular_start_s", &S::angular_start_s, "s", nonneg, "when each ramp starts");
+  s.number("operator", "ramp_s", &S::ramp_s, "s", nonneg, "ramp time");
+  s.number("operator", "hold_s", &S::hold_s, "s", nonneg, "held this long, then ramped down (0: to the end)");
+  s.number("phantom", "scale_per_s", &S::phantom_scale_per_s, "1/s", pos, "xdot_C = scale * stylus displacement");
+  s.number("phantom", "reflect_scale", &S::reflect_scale, "", nonneg, "force on the stylus = reflect_scale * F_M");
+  s.number("phantom", "hand_N_per_m", &S::hand_N_per_m, "N/m", pos, "the hand's stiffness to the set point");
+  s.number("phantom", "hand_damping_Ns_per_m", &S::hand_damping_Ns_per_m, "N s/m", nonneg, "the hand's damping");
+  s.number("phantom", "stylus_mass_kg", &S::stylus_mass_kg, "kg", pos, "the stylus");
+  s.choice("environment", "kind", &S::environment, {"none", "corner", "hole"}, "the taskboard");
+  s.array("environment", "corner_gap_m", &S::corner_gap_m, "m", nonneg, "corner: distance to the faces met moving +X, -Y, -Z");
+  s.number("environment", "contact_timeconst_s", &S::contact_timeconst_s, "s", pos, "MuJoCo solref: contact stiffness as a time constant");
+  s.number("environment", "contact_dampratio", &S::contact_dampratio, "", pos, "MuJoCo solref damping ratio");
+  s.number("environment", "friction", &S::friction, "", nonneg, "sliding friction coefficient");
+  s.list("environment", "hole_clearance_m", &S::hole_clearance_m, 8, "m", pos, "hole: diametral clearance of each hole of the board");
+  s.integer("environment", "hole_index", &S::hole_index, 0, 2147483647, "", "hole: the hole the peg is flown into");
+  s.number("environment", "hole_depth_m", &S::hole_depth_m, "m", pos, "hole: depth");
+  s.number("environment", "approach_gap_m", &S::approach_gap_m, "m", nonneg, "hole: from the peg tip to the board face along X");
+  s.number("environment", "misalign_deg", &S::misalign_deg, "deg", any, "hole: board turned about the tool's Z axis");
+  s.number("environment", "offset_m", &S::offset_m, "m", any, "hole: hole axis displaced along the tool's Y axis");
+  s.number("supervisor", "contact_force_max_N", &S::contact_force_max_N, "N", pos, "protective stop above this |f_M|");
+  s.number("supervisor", "contact_moment_max_Nm", &S::contact_moment_max_Nm, "N m", pos, "and above this |m_M|");
+  s.number("supervisor", "master_timeout_ms", &S::master_timeout_ms, "ms", pos, "master silent this long: holding");
+  s.number("supervisor", "hold_ramp_ms", &S::hold_ramp_ms, "ms", pos, "holding: the command ramps to zero within this");
+  s.integer("supervisor", "ft_stale_ticks", &S::ft_stale_ticks, 1, 60000, "ticks", "no new F/T sample for longer: fault");
+  s.number("supervisor", "ft_frozen_ms", &S::ft_frozen_ms, "ms", pos, "an axis unchanged this long while moving: frozen");
+  s.number("supervisor", "ft_range_N", &S::ft_range_N, "N", pos, "|F_S| at or beyond: saturated (forces)");
+  s.number("supervisor", "ft_range_Nm", &S::ft_range_Nm, "N m", pos, "|F_S| at or beyond: saturated (moments)");
+  s.number("supervisor", "following_error_deg", &S::sup_following_error_deg, "deg", pos, "|theta_C - theta_A| beyond this: fault");
+  s.integer("supervisor", "overruns_in_row", &S::overruns_in_row, 1, 60000, "", "deadline overruns in a row: fault");
+  s.validate([](const S& x) { return validate_scenario_6dof(x); });
+  return s;
 }
 
 }  // namespace
 
-std::vector<std::string> scenario_6dof_fields() {
-  std::vector<std::string> out;
-  for (const auto& f : fields()) out.push_back(name_of(f));
-  return out;
+const config::Schema<Scenario6>& scenario_6dof_schema() {
+  static const config::Schema<Scenario6> s = make_schema();
+  return s;
 }
+
+std::vector<std::string> scenario_6dof_fields() { return scenario_6dof_schema().names(); }
 
 std::string validate_scenario_6dof(const Scenario6& s) {
   const double dt = s.dt_s();
@@ -295,40 +152,9 @@ std::string validate_scenario_6dof(const Scenario6& s) {
   return "";
 }
 
+// Fields absent from the file keep Scenario6's defaults (docs/sim-6dof.md, --help-config).
 Scenario6Load load_scenario_6dof(const std::string& path, const std::vector<std::string>& overrides) {
-  Scenario6Load out;
-  auto fail = [&](const std::string& where, const std::string& msg) {
-    out.ok = false;
-    out.error = board::one_line(where + ": " + msg);
-    return out;
-  };
-
-  // Where each field's value came from (the file or a command-line override), for messages.
-  toml::table doc;
-  std::map<std::string, std::string> origin;
-  std::string why = load_document(path, overrides, scenario_6dof_fields(), doc, origin);
-  if (!why.empty()) {
-    out.error = board::one_line(why);
-    return out;
-  }
-  // Fields absent from the file keep the defaults of Scenario6 (docs/sim-6dof.md lists them).
-  Scenario6 s;
-  s.source = path;
-  for (const auto& f : fields()) {
-    const std::string name = name_of(f);
-    const toml::node* node = doc[f.section][f.key].node();
-    if (!node) continue;
-    why = read_field(f, *node, s);
-    if (!why.empty()) return fail(origin.count(name) ? origin[name] : path, name + ": " + why);
-  }
-  why = validate_scenario_6dof(s);
-  if (!why.empty()) {
-    const std::string field = why.substr(0, why.find_first_of(" :"));
-    return fail(origin.count(field) ? origin[field] : path, why);
-  }
-  out.ok = true;
-  out.scenario = s;
-  return out;
+  return scenario_6dof_schema().load_as<Scenario6Load>(path, overrides);
 }
 
 }  // namespace ntrfc::sim

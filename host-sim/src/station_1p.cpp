@@ -18,7 +18,7 @@ hal::ati::Calibration station_ft_calibration() {
   return c;
 }
 
-Station1P::Station1P(const board::BoardConfig& board, const Scenario1P& scenario, Buses buses)
+Station1P::Station1P(const config::BoardConfig& board, const Scenario1P& scenario, Buses buses)
     : board_(board),
       scenario_(scenario),
       buses_(buses),

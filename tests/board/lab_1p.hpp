@@ -20,7 +20,7 @@ inline const std::string kBoardConfig1P = std::string(NTRFC_SOURCE_DIR) + "/boar
 inline const std::string kScenario1P = std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml";
 
 struct Lab1P {
-  board::BoardConfig cfg;
+  config::BoardConfig cfg;
   sim::Scenario1P scenario;
   Bus bus;
   Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
@@ -29,7 +29,7 @@ struct Lab1P {
 
   /// `faults`: the board's devices wrapped in their fault decorators (fault injection), or none.
   explicit Lab1P(const std::vector<std::string>& board_overrides = {}, const hal::FaultSwitches* faults = nullptr) {
-    auto bl = board::load_board_config(kBoardConfig1P, board_overrides);
+    auto bl = config::load_board_config(kBoardConfig1P, board_overrides);
     EXPECT_TRUE(bl.ok) << bl.error;
     cfg = bl.config;
     auto sl = sim::load_scenario_1p(kScenario1P, {});

@@ -160,7 +160,11 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"board.control_rate=0", "board.control_rate: must be in [10, 10000]"},
       {"board.control_rate=300", "board.control_rate: must give a whole number of milliseconds"},
       {"ntrfc.k_F=0.01", "ntrfc.k_F: must be in [-1000, 0]"},
-      {"ntrfc.k_F=[-0.01, -0.02]", "ntrfc.k_F: needs 1 values"},
+      {"ntrfc.k_F=[-0.01, -0.02]", "ntrfc.k_F: must be a number or an array of 1 number, one per axis or joint (got 2)"},
+      {"ntrfc.k_F=[0.5]", "ntrfc.k_F: element 0 must be in [-1000, 0] (got 0.5)"},
+      {"joint[0].type=\"spherical\"", "joint[0].type: must be \"revolute\" or \"prismatic\" (got \"spherical\")"},
+      {"joint[0].min=0.5", "joint[0].min: must be below joint[0].max (0.3)"},
+      {"joint[1].node=2", "joint[1].node: no such [[joint]] table in the file (it has 1)"},
       {"servo.heartbeat_timeout_ms=20", "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms"},
       {"ft.calibration=\"guess\"", "ft.calibration: must be \"bus\""},
       {"ft.base_id=0x30", "master.base_id: its frames (0x300..+2) overlap"},
@@ -173,7 +177,7 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"board.model=\"p\\nq\"", "board.model: must be \"1p\" (got \"p\\x0Aq\""},
   };
   for (const auto& c : cases) {
-    const auto r = board::load_board_config(kConfig, {c.override_});
+    const auto r = config::load_board_config(kConfig, {c.override_});
     EXPECT_FALSE(r.ok) << c.override_;
     // The flag is named when its own value is at fault; a consistency error names the file.
     const std::string flag = c.override_.substr(0, c.override_.find('='));
@@ -181,14 +185,14 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
     EXPECT_EQ(r.error.find(where + ": " + c.expect), 0u) << c.override_ << " -> " << r.error;
     EXPECT_EQ(r.error.find('\n'), std::string::npos);
   }
-  EXPECT_EQ(board::load_board_config("/nonexistent.toml").error.find("/nonexistent.toml: "), 0u);
+  EXPECT_EQ(config::load_board_config("/nonexistent.toml").error.find("/nonexistent.toml: "), 0u);
 }
 
 TEST(BoardConfig, EncoderScalingFromCountsGearAndLead) {
-  auto r = board::load_board_config(kConfig);
+  auto r = config::load_board_config(kConfig);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_DOUBLE_EQ(r.config.joints[0].counts_per_unit(), 4096.0 * 10.0 / 0.005);
-  board::JointConfig rev;
+  config::JointConfig rev;
   rev.encoder_counts_per_rev = 2000;
   rev.gear_ratio = 100;
   rev.direction = -1;

@@ -19,8 +19,7 @@ endif()
 # The recorded 6-dof self-test of the Cortex-M images: its generator, and a test that the
 # committed header is what the generator writes today.
 add_executable(gen_step6_vectors ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors/gen_step6_vectors.cpp)
-target_include_directories(gen_step6_vectors PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors
-                           ${PROJECT_SOURCE_DIR}/tools/bench)
+target_include_directories(gen_step6_vectors PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 target_link_libraries(gen_step6_vectors PRIVATE ntrfc::firmware)
 add_test(NAME cm_step6_vectors_current
          COMMAND sh -c "\"$0\" \"$1\" && cmp \"$1\" \"$2\" && echo 'step6_vectors.hpp is current'"

@@ -1,81 +1,16 @@
 // The NTRFC controller on a 6-joint arm: the same NtrfcController as the 1P, with the
-// serial-chain kinematics policy. Wrench transforms and payload checked against Orocos KDL.
+// serial-chain kinematics policy. Pure firmware (the checks against Orocos KDL are in
+// test_kinematics_kdl.cpp).
 #include <random>
 
 #include <gtest/gtest.h>
-#include <kdl/frames.hpp>
 
-#include "ntrfc/controller.hpp"
-#include "ntrfc/robots.hpp"
-#include "ntrfc/serial_chain_kinematics.hpp"
+#include "arm_fixture.hpp"
 
 namespace {
 
 using namespace ntrfc;
-using Kin = SerialChainKinematics<double, 6>;
-using Controller = NtrfcController<double, Kin>;
-using Q = Joints<double, 6>;
-using W = Wrench<double>;
-
-const Q kMerlinNominal = (Q() << -1.0, 0.4, -0.6, 0.3, 0.6, 0.2).finished();
-
-Kin::Config merlin_config(MrfAttachment mrf = MrfAttachment::kTool) {
-  Kin::Config c;
-  c.chain = merlin_mr6500<double>();
-  c.T_F_S = from_xyz_rpy<double>(Vec3<double>(-0.03, 0, 0), Vec3<double>(0, M_PI / 2, 0));  // sensor on the flange
-  c.T_F_T = from_xyz_rpy<double>(Vec3<double>(-0.20, 0.08, 0.02), Vec3<double>(0.2, -0.1, 0.4));  // L-shaped peg tip
-  c.mrf = mrf;
-  c.R_B_M_fixed = rpy<double>(0.0, 0.0, 0.5);
-  return c;
-}
-
-KDL::Frame kdl(const Transform<double>& T) {
-  return KDL::Frame(KDL::Rotation(T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0),
-                                  T.R(2, 1), T.R(2, 2)),
-                    KDL::Vector(T.p(0), T.p(1), T.p(2)));
-}
-W from_kdl(const KDL::Wrench& w) {
-  W out;
-  out << w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(), w.torque.z();
-  return out;
-}
-KDL::Wrench to_kdl(const W& w) { return KDL::Wrench(KDL::Vector(w(0), w(1), w(2)), KDL::Vector(w(3), w(4), w(5))); }
-
-Controller::Params params(const Kin& kin) {
-  Controller::Params p;
-  p.dt_s = 0.001;
-  p.law.K_F << -0.01, -0.02, -0.03, -0.4, -0.5, -0.6;
-  kin.limits(p.theta_min, p.theta_max, p.thetadot_max);
-  return p;
-}
-
-Controller::Inputs inputs(const Q& theta_A, const W& F_S, const Twist<double>& xdot_C = Twist<double>::Zero()) {
-  Controller::Inputs in;
-  in.theta_A = theta_A;
-  in.F_S = F_S;
-  in.xdot_C = xdot_C;
-  in.master_ok = in.ft_ok = in.joints_ok = true;
-  return in;
-}
-
-TEST(Kinematics6, WrenchTransformMatchesKdl) {
-  for (MrfAttachment mrf : {MrfAttachment::kTool, MrfAttachment::kBase}) {
-    Kin kin(merlin_config(mrf));
-    std::mt19937 rng(11);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (int n = 0; n < 200; ++n) {
-      Q q = kMerlinNominal;
-      for (int i = 0; i < 6; ++i) q(i) += 0.5 * u(rng);
-      kin.update(q);
-      W F_S;
-      for (int i = 0; i < 6; ++i) F_S(i) = 10 * u(rng);
-      // KDL: Frame * Wrench re-expresses the wrench and moves its reference point.
-      const W expect = from_kdl(kdl(kin.T_M_S()) * to_kdl(F_S));
-      EXPECT_LT((kin.wrench_to_control_frame(F_S) - expect).norm(), 1e-12);
-    }
-  }
-}
-
+using namespace ntrfc::test;
 TEST(Kinematics6, MrfAttachmentsDifferOnlyInOrientation) {
   Kin tool(merlin_config(MrfAttachment::kTool)), base(merlin_config(MrfAttachment::kBase));
   tool.update(kMerlinNominal);
@@ -88,28 +23,6 @@ TEST(Kinematics6, MrfAttachmentsDifferOnlyInOrientation) {
   const Mat3<double> R_base_tool = base.T_B_M().R.transpose() * tool.T_B_M().R;
   EXPECT_LT((R_base_tool * t_tool.head<3>() - t_base.head<3>()).norm(), 1e-12);
   EXPECT_LT((R_base_tool * t_tool.tail<3>() - t_base.tail<3>()).norm(), 1e-12);
-}
-
-TEST(Kinematics6, PayloadIsCompensatedAtEveryPose) {
-  // The sensor reading of a 1.2 kg peg holder, computed independently with KDL (weight at the
-  // centre of mass, moved to the sensor frame), is removed at every pose.
-  Kin::Config c = merlin_config();
-  c.payload_mass_kg = 1.2;
-  c.payload_com_S = Vec3<double>(0.01, -0.02, 0.08);
-  Kin kin(c);
-  std::mt19937 rng(12);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (int n = 0; n < 200; ++n) {
-    Q q = kMerlinNominal;
-    for (int i = 0; i < 6; ++i) q(i) += u(rng);
-    kin.update(q);
-    const Transform<double> T_B_S = kin.T_B_M() * kin.T_M_S();
-    const KDL::Frame T_S_com(kdl(T_B_S).M.Inverse(), KDL::Vector(c.payload_com_S(0), c.payload_com_S(1), c.payload_com_S(2)));
-    // Weight expressed in base axes at the centre of mass -> sensor axes at the sensor origin.
-    const KDL::Wrench weight_S = T_S_com * KDL::Wrench(KDL::Vector(0, 0, -9.80665 * 1.2), KDL::Vector::Zero());
-    const W reading = from_kdl(weight_S);
-    EXPECT_LT(kin.compensate_payload(reading, W::Zero()).norm(), 1e-12);
-  }
 }
 
 TEST(Kinematics6, InertialCompensationRemovesTheReactionOfAcceleration) {

@@ -10,7 +10,7 @@
 
 #include "ntrfc/controller.hpp"
 #include "ntrfc/fixed.hpp"
-#include "ntrfc/merlin_lab.hpp"
+#include "bench_6dof_setting.hpp"
 #include "ntrfc/mixed_kinematics.hpp"
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
@@ -21,7 +21,7 @@ using namespace ntrfc;
 
 template <class S>
 typename SerialChainKinematics<S, 6>::Config merlin() {
-  return merlin_lab_config<S>();
+  return bench::merlin_config<S>();
 }
 
 struct Sample {

@@ -14,6 +14,7 @@
 #include "ntrfc/resolved_rate.hpp"
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain.hpp"
+#include "arm_fixture.hpp"
 
 namespace {
 
@@ -198,3 +199,63 @@ TEST(KinematicsKdl, ResolvedRateMatchesKdlPinvAwayFromSingularities) {
 }
 
 }  // namespace
+
+// The controller's wrench transform and payload model against KDL (moved from
+// test_controller_6dof.cpp, which runs without KDL).
+namespace kdl_controller {
+using namespace ntrfc;
+using namespace ntrfc::test;
+KDL::Frame kdl(const Transform<double>& T) {
+  return KDL::Frame(KDL::Rotation(T.R(0, 0), T.R(0, 1), T.R(0, 2), T.R(1, 0), T.R(1, 1), T.R(1, 2), T.R(2, 0),
+                                  T.R(2, 1), T.R(2, 2)),
+                    KDL::Vector(T.p(0), T.p(1), T.p(2)));
+}
+W from_kdl(const KDL::Wrench& w) {
+  W out;
+  out << w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(), w.torque.z();
+  return out;
+}
+KDL::Wrench to_kdl(const W& w) { return KDL::Wrench(KDL::Vector(w(0), w(1), w(2)), KDL::Vector(w(3), w(4), w(5))); }
+
+TEST(Kinematics6, WrenchTransformMatchesKdl) {
+  for (MrfAttachment mrf : {MrfAttachment::kTool, MrfAttachment::kBase}) {
+    Kin kin(merlin_config(mrf));
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int n = 0; n < 200; ++n) {
+      Q q = kMerlinNominal;
+      for (int i = 0; i < 6; ++i) q(i) += 0.5 * u(rng);
+      kin.update(q);
+      W F_S;
+      for (int i = 0; i < 6; ++i) F_S(i) = 10 * u(rng);
+      // KDL: Frame * Wrench re-expresses the wrench and moves its reference point.
+      const W expect = from_kdl(kdl(kin.T_M_S()) * to_kdl(F_S));
+      EXPECT_LT((kin.wrench_to_control_frame(F_S) - expect).norm(), 1e-12);
+    }
+  }
+}
+
+
+TEST(Kinematics6, PayloadIsCompensatedAtEveryPose) {
+  // The sensor reading of a 1.2 kg peg holder, computed independently with KDL (weight at the
+  // centre of mass, moved to the sensor frame), is removed at every pose.
+  Kin::Config c = merlin_config();
+  c.payload_mass_kg = 1.2;
+  c.payload_com_S = Vec3<double>(0.01, -0.02, 0.08);
+  Kin kin(c);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int n = 0; n < 200; ++n) {
+    Q q = kMerlinNominal;
+    for (int i = 0; i < 6; ++i) q(i) += u(rng);
+    kin.update(q);
+    const Transform<double> T_B_S = kin.T_B_M() * kin.T_M_S();
+    const KDL::Frame T_S_com(kdl(T_B_S).M.Inverse(), KDL::Vector(c.payload_com_S(0), c.payload_com_S(1), c.payload_com_S(2)));
+    // Weight expressed in base axes at the centre of mass -> sensor axes at the sensor origin.
+    const KDL::Wrench weight_S = T_S_com * KDL::Wrench(KDL::Vector(0, 0, -9.80665 * 1.2), KDL::Vector::Zero());
+    const W reading = from_kdl(weight_S);
+    EXPECT_LT(kin.compensate_payload(reading, W::Zero()).norm(), 1e-12);
+  }
+}
+
+}  // namespace kdl_controller

@@ -9,12 +9,9 @@ find_package(tomlplusplus REQUIRED)
 add_library(ntrfc_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/host-sim/src/scenario_1p.cpp
   ${PROJECT_SOURCE_DIR}/host-sim/src/scenario_6dof.cpp
-  ${PROJECT_SOURCE_DIR}/host-sim/src/toml_overrides.cpp
-  ${PROJECT_SOURCE_DIR}/host-sim/src/stability_1p.cpp
-  ${PROJECT_SOURCE_DIR}/board/merlin-linux/src/board_config.cpp)
-target_include_directories(ntrfc_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR}/host-sim/include
-                           ${PROJECT_SOURCE_DIR}/board/merlin-linux/include)
-target_link_libraries(ntrfc_fuzz_loaders PUBLIC ntrfc::hal Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+  ${PROJECT_SOURCE_DIR}/host-sim/src/stability_1p.cpp)
+target_include_directories(ntrfc_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR}/host-sim/include)
+target_link_libraries(ntrfc_fuzz_loaders PUBLIC ntrfc::hal ntrfc::config Eigen3::Eigen)
 set_source_files_properties(${PROJECT_SOURCE_DIR}/host-sim/src/stability_1p.cpp PROPERTIES COMPILE_OPTIONS -O0)
 
 add_custom_target(fuzzers)

@@ -11,14 +11,14 @@
 #include <set>
 
 #include "fuzz_support.hpp"
-#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/config/board_config.hpp"
 
 namespace {
 
-using ntrfc::board::BoardConfig;
+using ntrfc::config::BoardConfig;
 
 void check_config(const BoardConfig& c) {
-  FUZZ_CHECK(c.model == "1p");
+  FUZZ_CHECK(std::string(c.model_name()) == "1p");
   FUZZ_CHECK(std::isfinite(c.control_rate_hz) && c.control_rate_hz >= 10 && c.control_rate_hz <= 10000);
   FUZZ_CHECK(1000.0 / c.control_rate_hz == std::floor(1000.0 / c.control_rate_hz));
   FUZZ_CHECK(std::isfinite(c.duration_s) && c.duration_s >= 0);
@@ -47,8 +47,8 @@ void check_config(const BoardConfig& c) {
   FUZZ_CHECK(std::isfinite(c.lpf_cutoff_hz) && c.lpf_cutoff_hz >= 0 && c.lpf_cutoff_hz < c.control_rate_hz / 2);
   FUZZ_CHECK(c.ft_base_id <= 0x7F && c.ft_axis >= 0 && c.ft_axis <= 5 && c.ft_stale_ticks >= 1);
   FUZZ_CHECK(c.ft_counts_per_force >= 1 && c.ft_counts_per_torque >= 1);
-  for (const auto& row : c.ft_matrix)
-    for (float x : row) FUZZ_CHECK(std::isfinite(x));
+  if (!c.ft_calibration_from_bus)  // the matrix the board uses: finite in the sensor's float
+    for (double x : c.ft_matrix) FUZZ_CHECK(std::isfinite(static_cast<float>(x)));
   for (std::uint32_t id = static_cast<std::uint32_t>(c.ft_base_id) << 4, k = 0; k < 16; ++k)
     FUZZ_CHECK_MSG(ids.insert(id + k).second, "an F/T sensor identifier is shared");
   FUZZ_CHECK(c.master_base_id + 2 <= 0x7FF && c.master_timeout_ms >= 1 && c.master_axis >= 0 && c.master_axis <= 5);
@@ -60,7 +60,7 @@ void check_config(const BoardConfig& c) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string& path = ntrfc::fuzz::scratch_path(".toml");
-  const auto l = ntrfc::fuzz::load_input("load_board_config", data, size, path, ntrfc::board::load_board_config);
+  const auto l = ntrfc::fuzz::load_input("load_board_config", data, size, path, ntrfc::config::load_board_config);
   if (l.ok) {
     FUZZ_CHECK(l.error.empty() && l.config.source == path);
     check_config(l.config);

@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
-#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
 
@@ -69,7 +69,7 @@ std::vector<std::pair<std::string, bool>> fields_of_file(const std::string& path
 TEST(EveryField, BoardConfig) {
   const std::string path = kSrc + "/board/merlin-linux/config/1p_vcan.toml";
   const Loader load = [&](const std::vector<std::string>& ov) {
-    const auto l = board::load_board_config(path, ov);
+    const auto l = config::load_board_config(path, ov);
     return l.ok ? std::string() : l.error;
   };
   ASSERT_EQ(load({}), "");

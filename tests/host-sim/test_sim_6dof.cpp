@@ -202,7 +202,7 @@ TEST(Sim6Scenario, BadInputsGetOneLine) {
       {{"tool.peg_diameter_m=0.2"}, "tool.peg_length_m: must exceed tool.peg_diameter_m"},
       {{"operator.master=\"phantom\"", "operator.angular_deg_per_s=[0, 0, 5]"}, "operator.angular_deg_per_s: the phantom master has three encoders"},
       {{"ft.tare=1"}, "ft.tare: must be true or false"},
-      {{"run.seed=-4"}, "run.seed: must be in 0..2147483647"},
+      {{"run.seed=-4"}, "run.seed: must be in [0, 2147483647] (got -4)"},
       {{"tool.colour=3"}, "tool.colour: unknown field"},
       {{"servo.bandwidth_hz=200"}, "servo.bandwidth_hz: too high for run.physics_step"},
   };

@@ -3,10 +3,10 @@
 find_package(orocos_kdl REQUIRED)
 add_executable(ntrfc-bench bench_1p.cpp bench_6dof.cpp)
 target_link_libraries(ntrfc-bench PRIVATE ntrfc_sim benchmark::benchmark ${orocos_kdl_LIBRARIES})
-target_include_directories(ntrfc-bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(ntrfc-bench PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 target_compile_definitions(ntrfc-bench PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The instruction counter's driver (run under callgrind by tools/bench/icount).
 add_executable(ntrfc-icount icount_6dof.cpp)
 target_link_libraries(ntrfc-icount PRIVATE ntrfc::firmware ${orocos_kdl_LIBRARIES})
-target_include_directories(ntrfc-icount PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(ntrfc-icount PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)

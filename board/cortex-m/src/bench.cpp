@@ -15,7 +15,7 @@
 //   1p-step      NtrfcController<Scalar, IdentityKinematics<1>>::step (the paper's 1P gains)
 //   1p-tick      hal::BoardRuntime::tick for the 1P on devices with fixed readings: the device
 //                reads, the supervisor, the step, the command and the reflection
-//   6dof-nominal the benchmark arm (tools/bench/bench_6dof_setting.hpp) at its nominal pose
+//   6dof-nominal the benchmark arm (board/cortex-m/vectors/bench_6dof_setting.hpp) at its nominal pose
 //   6dof-singular the same at q5 = 0.005 rad (damped least squares engaged)
 // Built three times: ntrfc-cm-bench runs the float core (the 1P and the arm); the shipped fixed-point
 // design (Q11.20) runs in two images, as the two boards would flash them: ntrfc-cm-bench-q20

@@ -1,5 +1,5 @@
 // The setting of the recorded 6-dof self-test (board/cortex-m): the benchmark arm (the Merlin
-// MR6500 with its tool and payload, tools/bench/bench_6dof_setting.hpp) with joint servo gains,
+// MR6500 with its tool and payload, board/cortex-m/vectors/bench_6dof_setting.hpp) with joint servo gains,
 // and the length of the record. The generator (gen_step6_vectors.cpp) and the image both use it.
 #pragma once
 

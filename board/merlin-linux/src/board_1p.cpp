@@ -27,7 +27,7 @@ hal::Cia402MasterConfig master_config_of(const BoardConfig& c) {
 
 hal::ati::Calibration calibration_of(const BoardConfig& c) {
   hal::ati::Calibration cal;
-  cal.matrix = c.ft_matrix;
+  for (std::size_t i = 0; i < 36; ++i) cal.matrix[i / 6][i % 6] = static_cast<float>(c.ft_matrix[i]);
   cal.counts_per_force = c.ft_counts_per_force;
   cal.counts_per_torque = c.ft_counts_per_torque;
   return cal;

@@ -79,12 +79,12 @@ int main(int argc, char** argv) {
   }
   if (config_path.empty()) return usage();
 
-  const board::BoardConfigLoad load = board::load_board_config(config_path, overrides);
+  const config::BoardConfigLoad load = config::load_board_config(config_path, overrides);
   if (!load.ok) {
     std::fprintf(stderr, "ntrfc-board: %s\n", load.error.c_str());
     return 2;
   }
-  const board::BoardConfig& cfg = load.config;
+  const config::BoardConfig& cfg = load.config;
 
   // One socket per device, each filtered to its identifiers.
   hal::SocketCanBus amps_bus, ft_bus, master_bus;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "ntrfc/config/schema.hpp"
 #include "ntrfc/sim/devices_1p.hpp"
 #include "ntrfc/sim/plant_1p.hpp"
 #include "ntrfc/sim/stability_1p.hpp"
@@ -41,6 +42,7 @@ struct ScenarioLoad {
   bool ok = false;
   std::string error;
   Scenario1P scenario;
+  Scenario1P& value() { return scenario; }
 };
 
 /// Reads `path`, applies `overrides` ("section.field=value", as given after --), validates
@@ -53,5 +55,8 @@ std::string validate_scenario_1p(const Scenario1P& s);
 
 /// The names of every field, "section.field", in file order.
 std::vector<std::string> scenario_1p_fields();
+
+/// The schema: every field with its unit, range, default and doc (ntrfc-1p --help-config).
+const config::Schema<Scenario1P>& scenario_1p_schema();
 
 }  // namespace ntrfc::sim

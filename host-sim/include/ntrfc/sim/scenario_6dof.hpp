@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "ntrfc/config/schema.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 
 namespace ntrfc::sim {
@@ -123,6 +124,7 @@ struct Scenario6Load {
   bool ok = false;
   std::string error;  ///< one line: "FILE: section.field: reason"
   Scenario6 scenario;
+  Scenario6& value() { return scenario; }
 };
 
 /// Reads `path`, applies `overrides` ("section.field=value"), validates every field.
@@ -133,5 +135,8 @@ std::string validate_scenario_6dof(const Scenario6& s);
 
 /// The names of every field, "section.field", in file order.
 std::vector<std::string> scenario_6dof_fields();
+
+/// The schema: every field with its unit, range, default and doc (ntrfc-6dof --help-config).
+const config::Schema<Scenario6>& scenario_6dof_schema();
 
 }  // namespace ntrfc::sim

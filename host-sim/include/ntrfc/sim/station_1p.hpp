@@ -17,7 +17,7 @@
 
 #include <cstdint>
 
-#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/hal/can/bus.hpp"
 #include "ntrfc/sim/ati_ft_emulator.hpp"
 #include "ntrfc/sim/cia402_drive_emulator.hpp"
@@ -38,7 +38,7 @@ class Station1P {
     hal::CanBus& master;
   };
   /// Bus layout and scaling from the board's config, physics and operator from the scenario.
-  Station1P(const board::BoardConfig& board, const Scenario1P& scenario, Buses buses);
+  Station1P(const config::BoardConfig& board, const Scenario1P& scenario, Buses buses);
 
   /// Handle everything that has arrived (any number of SYNCs).
   void poll();
@@ -72,7 +72,7 @@ class Station1P {
   void on_sync();
   void send_command();
 
-  board::BoardConfig board_;
+  config::BoardConfig board_;
   Scenario1P scenario_;
   Buses buses_;
   double dt_s_;

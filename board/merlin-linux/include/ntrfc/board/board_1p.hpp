@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <string>
 
-#include "ntrfc/board/board_config.hpp"
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/controller.hpp"
 #include "ntrfc/hal/ati/ati_ft_sensor.hpp"
 #include "ntrfc/hal/axis_select.hpp"
@@ -28,6 +28,7 @@
 namespace ntrfc::board {
 
 using BoardPhase = hal::RuntimePhase;
+using config::BoardConfig;
 
 /// CAN filters for each device's socket (standard data frames only).
 struct DeviceFilters {

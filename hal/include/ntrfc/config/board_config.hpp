@@ -1,7 +1,9 @@
 // The Linux controller board's configuration (TOML, board/merlin-linux/config/*.toml): the CAN
 // interface, the servo amplifiers' node ids and encoder scaling, the controller's gains and
 // limits, the F/T sensor and the master link, real-time settings and bus logging. SI units.
-// Read once at start-up (host code: std::string, toml++); the control loop sees plain values.
+// Declared once as a schema (board_config_schema(): every field's type, unit, range, default and
+// doc), read once at start-up; the control loop sees plain values. Shared by the board and by
+// host-sim's station, which answers on the bus the board's config describes.
 #pragma once
 
 #include <array>
@@ -9,7 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace ntrfc::board {
+#include "ntrfc/config/schema.hpp"
+
+namespace ntrfc::config {
 
 struct JointConfig {
   std::string name;
@@ -31,7 +35,7 @@ struct BoardConfig {
   std::string source;  ///< the file it came from, for messages
 
   // [board]
-  std::string model = "1p";       ///< "1p": one prismatic joint, the paper's device
+  int model = 0;                  ///< index into kBoardModels ("1p": one prismatic joint, the paper's device)
   double control_rate_hz = 1000;
   double duration_s = 0;          ///< 0: run until SIGINT/SIGTERM
   int rt_priority = 80;           ///< SCHED_FIFO priority (1..99)
@@ -59,7 +63,7 @@ struct BoardConfig {
   std::uint8_t ft_base_id = 1;
   int ft_axis = 0;                  ///< the sensor axis a 1-axis model reads (0..5: Fx..Tz)
   bool ft_calibration_from_bus = true;
-  std::array<std::array<float, 6>, 6> ft_matrix{};  ///< when not read from the bus
+  std::array<double, 36> ft_matrix;  ///< row-major, when not read from the bus (NaN: not given)
   std::uint32_t ft_counts_per_force = 1, ft_counts_per_torque = 1;
   int ft_stale_ticks = 2;
   bool ft_tare = true;              ///< take the first reading as the zero
@@ -87,19 +91,31 @@ struct BoardConfig {
   // [log]
   std::string log_pcap, log_candump;
 
-  int cart_axes() const { return model == "1p" ? 1 : 6; }
-  int joint_count() const { return model == "1p" ? 1 : 6; }
+  BoardConfig();
+  const char* model_name() const;
+  int cart_axes() const { return model == 0 ? 1 : 6; }
+  int joint_count() const { return model == 0 ? 1 : 6; }
   double period_s() const { return 1.0 / control_rate_hz; }
   int ticks(double ms) const;
 };
+
+/// The board models a Linux board runs (board.model).
+inline const std::vector<std::string>& board_models() {
+  static const std::vector<std::string> m = {"1p"};
+  return m;
+}
 
 struct BoardConfigLoad {
   bool ok = false;
   std::string error;  ///< one line: "FILE: field: reason"
   BoardConfig config;
+  BoardConfig& value() { return config; }
 };
 
-/// Reads and validates `path`; `overrides` are "section.field=value" (scalars only).
+/// The schema: every field, with its unit, range, default and doc (ntrfc-board --help-config).
+const Schema<BoardConfig>& board_config_schema();
+
+/// Reads and validates `path`; `overrides` are "section.field=value" or "joint[i].field=value".
 BoardConfigLoad load_board_config(const std::string& path, const std::vector<std::string>& overrides = {});
 
-}  // namespace ntrfc::board
+}  // namespace ntrfc::config
