@@ -25,7 +25,9 @@ if(NOT NTRFC_BARE_METAL)
   add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp)
   add_library(ntrfc::config ALIAS ntrfc_config)
   target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(ntrfc_config PRIVATE tomlplusplus::tomlplusplus)
+  find_package(CLI11 REQUIRED)           # Debian's libcli11-dev: the host programs' command lines
+  find_package(nlohmann_json 3 REQUIRED)  # Debian's nlohmann-json3-dev: every JSON output
+  target_link_libraries(ntrfc_config PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus)
   target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
 endif()
 

@@ -15,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "ntrfc/config/cli.hpp"
 #include "ntrfc/sim/report_io.hpp"
 #include "ntrfc/sim/run_1p.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
@@ -22,94 +25,22 @@
 #include "ntrfc/sim/tune_1p.hpp"
 
 using namespace ntrfc::sim;
+using json = nlohmann::ordered_json;  // the keys in the order written
 
 namespace {
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitIo = 1;
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: ntrfc-1p run SCENARIO [--json] [--csv FILE] [--section.field=value ...]\n"
-               "       ntrfc-1p tune SCENARIO [--kF-from=K] [--kF-to=K] [--count=N] [--refine=N]\n"
-               "                     [--weights=TS,PO,PW] [--duration=S] [--threads=N] [--csv FILE] [--json]\n"
-               "       ntrfc-1p paper --scenarios DIR --out DIR [--json]\n");
-  return kExitBadInput;
-}
-
 struct Args {
-  std::string command, scenario, csv, out_dir, scenarios_dir;
+  std::string command, scenario, csv, out_dir, scenarios_dir, weights;
   bool json = false;
   std::vector<std::string> overrides;
   TuneOptions tune;
-  std::string error;
 };
 
-bool parse_number(const std::string& s, double& v) {
-  char* end = nullptr;
-  v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && !s.empty() && std::isfinite(v);
-}
-
-Args parse(int argc, char** argv) {
-  Args a;
-  if (argc < 2) { a.error = "missing command"; return a; }
-  a.command = argv[1];
-  std::vector<std::string> rest(argv + 2, argv + argc);
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string arg = rest[i];
-    auto value_of = [&](const std::string& name, std::string& out) {
-      if (arg == name) {
-        if (i + 1 >= rest.size()) { a.error = name + ": missing value"; return true; }
-        out = rest[++i];
-        return true;
-      }
-      if (arg.rfind(name + "=", 0) == 0) { out = arg.substr(name.size() + 1); return true; }
-      return false;
-    };
-    auto number_of = [&](const std::string& name, double& out) {
-      std::string v;
-      if (!value_of(name, v)) return false;
-      if (a.error.empty() && !parse_number(v, out)) a.error = name + ": not a finite number: " + v;
-      return true;
-    };
-    double num = 0;
-    std::string str;
-    if (arg == "--json") { a.json = true; continue; }
-    if (value_of("--csv", a.csv) || value_of("--out", a.out_dir) || value_of("--scenarios", a.scenarios_dir)) continue;
-    if (number_of("--kF-from", a.tune.kF_from) || number_of("--kF-to", a.tune.kF_to) ||
-        number_of("--duration", a.tune.duration_s)) continue;
-    if (number_of("--count", num)) { a.tune.count = static_cast<int>(num); continue; }
-    if (number_of("--refine", num)) { a.tune.refine = static_cast<int>(num); continue; }
-    if (number_of("--threads", num)) { a.tune.threads = static_cast<int>(num); continue; }
-    if (value_of("--weights", str)) {
-      double w[3];
-      std::stringstream ss(str);
-      std::string part;
-      int k = 0;
-      while (std::getline(ss, part, ',') && k < 3) {
-        if (!parse_number(part, w[k]) || w[k] < 0) { k = -1; break; }
-        ++k;
-      }
-      if (k != 3) a.error = "--weights: expected three non-negative numbers TS,PO,PW: " + str;
-      else { a.tune.w_ts = w[0]; a.tune.w_po = w[1]; a.tune.w_pw = w[2]; }
-      continue;
-    }
-    if (arg.rfind("--", 0) == 0 && arg.find('.') != std::string::npos) {
-      a.overrides.push_back(arg.substr(2));
-      continue;
-    }
-    if (arg.rfind("--", 0) != 0 && a.scenario.empty()) { a.scenario = arg; continue; }
-    a.error = arg + ": unknown argument";
-    return a;
-  }
-  if (a.error.empty() && a.tune.count < 2) a.error = "--count: must be >= 2";
-  if (a.error.empty() && !(a.tune.kF_from < a.tune.kF_to && a.tune.kF_to < 0))
-    a.error = "--kF-from, --kF-to: need kF-from < kF-to < 0";
-  if (a.error.empty() && (a.tune.threads < 1 || a.tune.threads > 64)) a.error = "--threads: must be 1..64";
-  if (a.error.empty() && a.tune.refine < 0) a.error = "--refine: must be >= 0";
-  return a;
-}
+/// A JSON number, or null for NaN/Inf.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string trace_csv(const Trace1P& tr) {
   std::string s = "t_s,xdot_C_mps,xdot_F_mps,xdot_M_mps,L_C_m,L_A_m,f_M_N,f_A_N,contact\n";
@@ -122,26 +53,26 @@ std::string trace_csv(const Trace1P& tr) {
   return s;
 }
 
-std::string summary_json(const Scenario1P& s, const Summary1P& r) {
-  std::ostringstream o;
-  o << "{\"scenario\": \"" << s.source << "\", \"scalar\": \""
-    << to_string(s.scalar) << "\", \"k_F\": " << json_number(s.k_F)
-    << ", \"contacted\": " << (r.contacted ? "true" : "false")
-    << ", \"t_contact_s\": " << json_number(r.contacted ? r.t_contact_s : NAN)
-    << ", \"f_Mss_N\": " << json_number(r.contacted ? r.f_Mss_N : NAN)
-    << ", \"f_Mss_theory_N\": " << json_number(r.f_Mss_theory_N)
-    << ", \"x_ss_m\": " << json_number(r.contacted ? r.x_ss_m : NAN)
-    << ", \"x_ss_theory_m\": " << json_number(r.x_ss_theory_m)
-    << ", \"L_A_final_m\": " << json_number(r.L_A_final_m)
-    << ", \"ts_s\": " << json_number(r.metrics.settled ? r.metrics.ts_s : NAN)
-    << ", \"overshoot_pct\": " << json_number(r.contacted ? r.metrics.overshoot_pct : NAN)
-    << ", \"wiggle_pct\": " << json_number(r.contacted ? r.metrics.wiggle_pct : NAN)
-    << ", \"settled\": " << (r.metrics.settled ? "true" : "false")
-    << ", \"stable\": " << (r.stable ? "true" : "false")
-    << ", \"separations\": " << r.separations
-    << ", \"max_pull_N\": " << json_number(r.max_pull_N)
-    << ", \"held_ticks\": " << r.held_ticks << ", \"fixed_overflows\": " << r.fixed_overflows << "}";
-  return o.str();
+json summary_json(const Scenario1P& s, const Summary1P& r) {
+  return json{{"scenario", s.source},
+              {"scalar", to_string(s.scalar)},
+              {"k_F", num(s.k_F)},
+              {"contacted", r.contacted},
+              {"t_contact_s", num(r.contacted ? r.t_contact_s : NAN)},
+              {"f_Mss_N", num(r.contacted ? r.f_Mss_N : NAN)},
+              {"f_Mss_theory_N", num(r.f_Mss_theory_N)},
+              {"x_ss_m", num(r.contacted ? r.x_ss_m : NAN)},
+              {"x_ss_theory_m", num(r.x_ss_theory_m)},
+              {"L_A_final_m", num(r.L_A_final_m)},
+              {"ts_s", num(r.metrics.settled ? r.metrics.ts_s : NAN)},
+              {"overshoot_pct", num(r.contacted ? r.metrics.overshoot_pct : NAN)},
+              {"wiggle_pct", num(r.contacted ? r.metrics.wiggle_pct : NAN)},
+              {"settled", r.metrics.settled},
+              {"stable", r.stable},
+              {"separations", r.separations},
+              {"max_pull_N", num(r.max_pull_N)},
+              {"held_ticks", r.held_ticks},
+              {"fixed_overflows", r.fixed_overflows}};
 }
 
 void print_summary(const Scenario1P& s, const Summary1P& r) {
@@ -170,11 +101,11 @@ std::string tune_csv(const TuneResult& t) {
   char b[512];
   for (const auto& p : t.points) {
     std::snprintf(b, sizeof b, "%.9g,%s,%.6g,%.6g,%d,%s,%.9g,%d,%d,%.6g,%s,%.6g,%.6g\n", p.k_F,
-                  json_number(p.run.metrics.settled ? p.run.metrics.ts_s : NAN).c_str(),
+                  csv_number(p.run.metrics.settled ? p.run.metrics.ts_s : NAN).c_str(),
                   p.run.metrics.overshoot_pct, p.run.metrics.wiggle_pct, p.run.metrics.settled ? 1 : 0,
-                  json_number(p.objective).c_str(), p.run.f_Mss_N, p.run.stable ? 1 : 0,
+                  csv_number(p.objective).c_str(), p.run.f_Mss_N, p.run.stable ? 1 : 0,
                   p.routh == RouthViolation::kNone ? 1 : 0, p.max_pole_re,
-                  json_number(p.linear.settled ? p.linear.ts_s : NAN).c_str(), p.linear.overshoot_pct,
+                  csv_number(p.linear.settled ? p.linear.ts_s : NAN).c_str(), p.linear.overshoot_pct,
                   p.linear.wiggle_pct);
     s += b;
   }
@@ -196,7 +127,7 @@ int cmd_run(const Args& a) {
     const std::string err = write_file_atomic(a.csv, trace_csv(tr));
     if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
   }
-  if (a.json) std::printf("%s\n", summary_json(l.scenario, r).c_str());
+  if (a.json) std::printf("%s\n", summary_json(l.scenario, r).dump().c_str());
   else print_summary(l.scenario, r);
   return 0;
 }
@@ -221,18 +152,19 @@ int cmd_tune(const Args& a) {
     if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
   }
   if (a.json) {
-    std::ostringstream o;
-    o << "{\"scenario\": \"" << l.scenario.source << "\", \"stable_set\": \"" << format_intervals(t.stable_set)
-      << "\", \"routh_root_disagreements\": " << t.routh_root_disagreements << ", \"points\": " << t.points.size();
+    json o{{"scenario", l.scenario.source},
+           {"stable_set", format_intervals(t.stable_set)},
+           {"routh_root_disagreements", t.routh_root_disagreements},
+           {"points", t.points.size()}};
     if (t.best >= 0) {
       const TunePoint& b = t.points[static_cast<size_t>(t.best)];
-      o << ", \"best_k_F\": " << json_number(b.k_F) << ", \"best_ts_s\": " << json_number(b.run.metrics.ts_s)
-        << ", \"best_overshoot_pct\": " << json_number(b.run.metrics.overshoot_pct)
-        << ", \"best_wiggle_pct\": " << json_number(b.run.metrics.wiggle_pct)
-        << ", \"best_objective\": " << json_number(b.objective);
+      o["best_k_F"] = num(b.k_F);
+      o["best_ts_s"] = num(b.run.metrics.ts_s);
+      o["best_overshoot_pct"] = num(b.run.metrics.overshoot_pct);
+      o["best_wiggle_pct"] = num(b.run.metrics.wiggle_pct);
+      o["best_objective"] = num(b.objective);
     }
-    o << "}";
-    std::printf("%s\n", o.str().c_str());
+    std::printf("%s\n", o.dump().c_str());
   } else {
     print_tune(l.scenario, t);
   }
@@ -347,15 +279,11 @@ int cmd_paper(const Args& a) {
   };
 
   if (a.json) {
-    std::ostringstream o;
-    o << "{\"rows\": [";
-    for (size_t i = 0; i < rows.size(); ++i) {
-      o << (i ? ", " : "") << "{\"quantity\": \"" << rows[i].quantity << "\", \"paper\": \"" << rows[i].paper
-        << "\", \"measured\": \"" << rows[i].measured << "\", \"note\": \"" << rows[i].note << "\"}";
-    }
-    o << "], \"soft\": " << summary_json(soft.scenario, r_soft) << ", \"stiff\": " << summary_json(stiff.scenario, r_stiff)
-      << "}";
-    std::printf("%s\n", o.str().c_str());
+    json rows_json = json::array();
+    for (const Row& r : rows)
+      rows_json.push_back({{"quantity", r.quantity}, {"paper", r.paper}, {"measured", r.measured}, {"note", r.note}});
+    const json o{{"rows", rows_json}, {"soft", summary_json(soft.scenario, r_soft)}, {"stiff", summary_json(stiff.scenario, r_stiff)}};
+    std::printf("%s\n", o.dump().c_str());
     return 0;
   }
   std::printf("NTRFC 1P device, paper Sec. 3 vs measured (outputs in %s/)\n\n", a.out_dir.c_str());
@@ -367,22 +295,78 @@ int cmd_paper(const Args& a) {
   return 0;
 }
 
+/// The tune options' --weights=TS,PO,PW.
+bool parse_weights(const std::string& w, TuneOptions& t) {
+  double v[3];
+  std::stringstream ss(w);
+  std::string part;
+  int k = 0;
+  while (std::getline(ss, part, ',') && k < 3) {
+    char* end = nullptr;
+    v[k] = std::strtod(part.c_str(), &end);
+    if (part.empty() || !end || *end || !std::isfinite(v[k]) || v[k] < 0) return false;
+    ++k;
+  }
+  if (k != 3 || std::getline(ss, part, ',')) return false;
+  t.w_ts = v[0];
+  t.w_po = v[1];
+  t.w_pw = v[2];
+  return true;
+}
+
+int bad_input(const std::string& why) {
+  std::fprintf(stderr, "ntrfc-1p: %s (ntrfc-1p --help for usage)\n", why.c_str());
+  return kExitBadInput;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") return usage();
-  const Args a = parse(argc, argv);
-  if (!a.error.empty()) {
-    std::fprintf(stderr, "ntrfc-1p: %s (ntrfc-1p --help for usage)\n", a.error.c_str());
-    return kExitBadInput;
+  Args a;
+  CLI::App app{"ntrfc-1p: the paper's 1-dof 1P device under NTRFC, on the host", "ntrfc-1p"};
+  app.require_subcommand(0, 1);
+  bool help_config = false;
+  app.add_flag("--help-config", help_config, "every field of a 1P scenario: type, unit, range, default, doc");
+  CLI::App* run = app.add_subcommand("run", "one scenario: a summary, --json, --csv FILE (a row per tick)");
+  CLI::App* tune = app.add_subcommand("tune", "sweep k_F and minimise Eq. 10");
+  CLI::App* paper = app.add_subcommand("paper", "the paper's Sec. 3: every run and sweep, a table, CSVs");
+  for (CLI::App* sub : {run, tune}) {
+    sub->add_option("scenario", a.scenario, "the scenario file (TOML)")->required();
+    sub->add_option("--csv", a.csv, "write the trace (run) or the sweep (tune) here");
+    sub->add_flag("--json", a.json, "print one JSON object");
+    sub->allow_extras();
+    sub->footer("Any scenario field: --section.field=value (ntrfc-1p --help-config lists them).");
   }
-  if (a.command == "run" || a.command == "tune") {
-    if (a.scenario.empty()) return usage();
-    return a.command == "run" ? cmd_run(a) : cmd_tune(a);
+  tune->add_option("--kF-from", a.tune.kF_from, "sweep start (most negative)");
+  tune->add_option("--kF-to", a.tune.kF_to, "sweep end (closest to 0)");
+  tune->add_option("--count", a.tune.count, "grid points");
+  tune->add_option("--refine", a.tune.refine, "extra points around the best");
+  tune->add_option("--weights", a.weights, "TS,PO,PW weights of Eq. 10");
+  tune->add_option("--duration", a.tune.duration_s, "run length (s); 0 keeps the scenario's");
+  tune->add_option("--threads", a.tune.threads, "threads");
+  paper->add_option("--scenarios", a.scenarios_dir, "the folder of 1p_paper.toml and 1p_stiff.toml")->required();
+  paper->add_option("--out", a.out_dir, "where the CSVs go")->required();
+  paper->add_flag("--json", a.json, "print one JSON object");
+  paper->allow_extras();
+  const int rc = ntrfc::config::parse_command_line(app, argc, argv);
+  if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
+  if (help_config) {
+    std::printf("%s", scenario_1p_schema().help().c_str());
+    return 0;
   }
-  if (a.command == "paper") {
-    if (a.scenarios_dir.empty() || a.out_dir.empty()) return usage();
-    return cmd_paper(a);
-  }
-  return usage();
+  CLI::App* sub = run->parsed() ? run : tune->parsed() ? tune : paper->parsed() ? paper : nullptr;
+  if (!sub) return bad_input("a command is needed: run, tune or paper");
+  const std::string why = ntrfc::config::take_overrides(sub->remaining(), a.overrides);
+  if (!why.empty()) return bad_input(why);
+  if (!a.weights.empty() && !parse_weights(a.weights, a.tune))
+    return bad_input("--weights: expected three non-negative numbers TS,PO,PW: " + a.weights);
+  if (a.tune.count < 2) return bad_input("--count: must be >= 2");
+  if (!(std::isfinite(a.tune.kF_from) && std::isfinite(a.tune.kF_to) && a.tune.kF_from < a.tune.kF_to && a.tune.kF_to < 0))
+    return bad_input("--kF-from, --kF-to: need kF-from < kF-to < 0");
+  if (a.tune.threads < 1 || a.tune.threads > 64) return bad_input("--threads: must be 1..64");
+  if (a.tune.refine < 0) return bad_input("--refine: must be >= 0");
+  if (!std::isfinite(a.tune.duration_s) || a.tune.duration_s < 0) return bad_input("--duration: must be a number of seconds >= 0");
+  if (sub == run) return cmd_run(a);
+  if (sub == tune) return cmd_tune(a);
+  return cmd_paper(a);
 }

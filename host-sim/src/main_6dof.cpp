@@ -14,12 +14,16 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "ntrfc/config/cli.hpp"
 #include "ntrfc/sim/arm_plant_6dof.hpp"
 #include "ntrfc/sim/report_io.hpp"
 #include "ntrfc/sim/run_6dof.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
 
 using namespace ntrfc::sim;
+using json = nlohmann::ordered_json;  // the keys in the order written
 
 namespace {
 
@@ -27,18 +31,9 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitIo = 1;
 constexpr int kExitRunFailed = 3;
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]\n"
-               "       ntrfc-6dof paper --scenarios DIR --out DIR\n");
-  return kExitBadInput;
-}
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-std::string arr(const Arr3& a, double scale = 1) {
-  std::ostringstream os;
-  os << '[' << json_number(a[0] * scale) << ", " << json_number(a[1] * scale) << ", " << json_number(a[2] * scale) << ']';
-  return os.str();
-}
+json arr(const Arr3& a, double scale = 1) { return json::array({num(a[0] * scale), num(a[1] * scale), num(a[2] * scale)}); }
 
 const char* env_name(Environment6 e) {
   switch (e) {
@@ -49,34 +44,52 @@ const char* env_name(Environment6 e) {
   return "?";
 }
 
-std::string summary_json(const Scenario6& s, const Summary6& r) {
-  std::ostringstream os;
-  os << "{\"scenario\": \"" << s.source << "\", \"environment\": \"" << env_name(s.environment)
-     << "\", \"scalar\": \"" << to_string(s.scalar) << "\", \"servo\": \""
-     << (s.servo_mode == ServoMode::kCsp ? "csp" : "torque") << "\", \"master\": \""
-     << (s.master == MasterKind::kScripted ? "scripted" : "phantom") << "\", \"ok\": " << (r.ok ? "true" : "false")
-     << ", \"ticks\": " << r.ticks << ", \"F_ss_N\": " << arr(r.F_ss_N) << ", \"F_theory_N\": " << arr(r.F_theory_N)
-     << ", \"F_ss_lbf\": " << arr(r.F_ss_N, 1 / kNewtonPerLbf) << ", \"F_theory_lbf\": " << arr(r.F_theory_N, 1 / kNewtonPerLbf)
-     << ", \"F_err_pct\": " << arr(r.F_err_pct) << ", \"F_pp_N\": " << arr(r.F_pp_N) << ", \"M_ss_Nm\": " << arr(r.M_ss_Nm)
-     << ", \"x_final_m\": " << arr(r.x_final_m) << ", \"max_force_N\": " << json_number(r.max_force_N)
-     << ", \"max_moment_Nm\": " << json_number(r.max_moment_Nm) << ", \"max_contact_N\": " << json_number(r.max_contact_N)
-     << ", \"spring_final_m\": " << json_number(r.spring_final_m);
+json summary_json(const Scenario6& s, const Summary6& r) {
+  constexpr double kDeg = 180 / 3.14159265358979323846;
+  json o{{"scenario", s.source},
+         {"environment", env_name(s.environment)},
+         {"scalar", to_string(s.scalar)},
+         {"servo", s.servo_mode == ServoMode::kCsp ? "csp" : "torque"},
+         {"master", s.master == MasterKind::kScripted ? "scripted" : "phantom"},
+         {"ok", r.ok},
+         {"ticks", r.ticks},
+         {"F_ss_N", arr(r.F_ss_N)},
+         {"F_theory_N", arr(r.F_theory_N)},
+         {"F_ss_lbf", arr(r.F_ss_N, 1 / kNewtonPerLbf)},
+         {"F_theory_lbf", arr(r.F_theory_N, 1 / kNewtonPerLbf)},
+         {"F_err_pct", arr(r.F_err_pct)},
+         {"F_pp_N", arr(r.F_pp_N)},
+         {"M_ss_Nm", arr(r.M_ss_Nm)},
+         {"x_final_m", arr(r.x_final_m)},
+         {"max_force_N", num(r.max_force_N)},
+         {"max_moment_Nm", num(r.max_moment_Nm)},
+         {"max_contact_N", num(r.max_contact_N)},
+         {"spring_final_m", num(r.spring_final_m)}};
   if (s.environment == Environment6::kHole) {
-    os << ", \"depth_final_m\": " << json_number(r.depth_final_m) << ", \"depth_max_m\": " << json_number(r.depth_max_m)
-       << ", \"hole_depth_m\": " << json_number(s.hole_depth_m) << ", \"inserted\": " << (r.inserted ? "true" : "false");
+    o["depth_final_m"] = num(r.depth_final_m);
+    o["depth_max_m"] = num(r.depth_max_m);
+    o["hole_depth_m"] = num(s.hole_depth_m);
+    o["inserted"] = r.inserted;
   }
-  if (s.master == MasterKind::kPhantom)
-    os << ", \"phantom_theory_N\": " << arr(r.phantom_theory_N) << ", \"hand_mean_N\": " << arr(r.hand_mean_N);
-  os << ", \"reflection_err_N\": " << json_number(r.reflection_err_N)
-     << ", \"max_joint_rate_rad_s\": " << json_number(r.max_joint_rate_rad_s)
-     << ", \"max_rate_step_rad_s\": " << json_number(r.max_rate_step_rad_s) << ", \"min_sigma\": " << json_number(r.min_sigma)
-     << ", \"min_q5_abs_deg\": " << json_number(r.min_q5_abs_rad * 180 / 3.14159265358979323846)
-     << ", \"any_nan\": " << (r.any_nan ? "true" : "false") << ", \"held_ticks\": " << r.held_ticks
-     << ", \"supervisor_state\": \"" << r.supervisor_state << "\", \"supervisor_reason\": \"" << r.supervisor_reason << "\""
-     << ", \"amp_fault\": " << (r.amp_fault ? "true" : "false") << ", \"amp_fault_joint\": " << r.amp_fault_joint
-     << ", \"worst_following_error_deg\": " << json_number(r.worst_following_error_rad * 180 / 3.14159265358979323846)
-     << ", \"wall_s\": " << json_number(r.wall_s) << ", \"real_time_factor\": " << json_number(r.real_time_factor) << "}";
-  return os.str();
+  if (s.master == MasterKind::kPhantom) {
+    o["phantom_theory_N"] = arr(r.phantom_theory_N);
+    o["hand_mean_N"] = arr(r.hand_mean_N);
+  }
+  o["reflection_err_N"] = num(r.reflection_err_N);
+  o["max_joint_rate_rad_s"] = num(r.max_joint_rate_rad_s);
+  o["max_rate_step_rad_s"] = num(r.max_rate_step_rad_s);
+  o["min_sigma"] = num(r.min_sigma);
+  o["min_q5_abs_deg"] = num(r.min_q5_abs_rad * kDeg);
+  o["any_nan"] = r.any_nan;
+  o["held_ticks"] = r.held_ticks;
+  o["supervisor_state"] = r.supervisor_state;
+  o["supervisor_reason"] = r.supervisor_reason;
+  o["amp_fault"] = r.amp_fault;
+  o["amp_fault_joint"] = r.amp_fault_joint;
+  o["worst_following_error_deg"] = num(r.worst_following_error_rad * kDeg);
+  o["wall_s"] = num(r.wall_s);
+  o["real_time_factor"] = num(r.real_time_factor);
+  return o;
 }
 
 std::string summary_text(const Scenario6& s, const Summary6& r) {
@@ -193,28 +206,40 @@ int paper(const std::string& dir, const std::string& out) {
   return status;
 }
 
+int bad_input(const std::string& why) {
+  std::fprintf(stderr, "ntrfc-6dof: %s (ntrfc-6dof --help for usage)\n", why.c_str());
+  return kExitBadInput;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 6 && std::string(argv[1]) == "paper" && std::string(argv[2]) == "--scenarios" &&
-      std::string(argv[4]) == "--out")
-    return paper(argv[3], argv[5]);
-  if (argc < 3 || std::string(argv[1]) != "run") return usage();
-  const std::string scenario = argv[2];
-  std::string csv, mjcf;
-  bool json = false;
-  std::vector<std::string> overrides;
-  for (int i = 3; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--json") json = true;
-    else if (a == "--csv" && i + 1 < argc) csv = argv[++i];
-    else if (a == "--mjcf" && i + 1 < argc) mjcf = argv[++i];
-    else if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos) overrides.push_back(a.substr(2));
-    else {
-      std::fprintf(stderr, "ntrfc-6dof: %s: unknown argument\n", a.c_str());
-      return usage();
-    }
+  CLI::App app{"ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL", "ntrfc-6dof"};
+  app.require_subcommand(0, 1);
+  bool help_config = false, json_out = false;
+  std::string scenario, csv, mjcf, dir, out;
+  app.add_flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
+  CLI::App* run = app.add_subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
+  run->add_option("scenario", scenario, "the scenario file (TOML)")->required();
+  run->add_flag("--json", json_out, "print one JSON object");
+  run->add_option("--csv", csv, "write a row per control tick here (the columns of tools/plot_6dof.py)");
+  run->add_option("--mjcf", mjcf, "write the generated MuJoCo model here");
+  run->allow_extras();
+  run->footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
+  CLI::App* paper_cmd = app.add_subcommand("paper", "the paper's section 4: every run, a table, CSVs");
+  paper_cmd->add_option("--scenarios", dir, "the folder of the 6dof_*.toml scenarios")->required();
+  paper_cmd->add_option("--out", out, "where the CSVs go")->required();
+  const int rc = ntrfc::config::parse_command_line(app, argc, argv);
+  if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
+  if (help_config) {
+    std::printf("%s", scenario_6dof_schema().help().c_str());
+    return 0;
   }
+  if (paper_cmd->parsed()) return paper(dir, out);
+  if (!run->parsed()) return bad_input("a command is needed: run or paper");
+  std::vector<std::string> overrides;
+  const std::string why = ntrfc::config::take_overrides(run->remaining(), overrides);
+  if (!why.empty()) return bad_input(why);
   const Scenario6Load load = load_scenario_6dof(scenario, overrides);
   if (!load.ok) {
     std::fprintf(stderr, "%s\n", load.error.c_str());
@@ -222,18 +247,18 @@ int main(int argc, char** argv) {
   }
   const Scenario6& s = load.scenario;
   if (!mjcf.empty()) {
-    const std::string why = write_file_atomic(mjcf, lab_mjcf(s));
-    if (!why.empty()) {
-      std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
+    const std::string err = write_file_atomic(mjcf, lab_mjcf(s));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-6dof: %s\n", err.c_str());
       return kExitIo;
     }
   }
   Trace6 trace;
   const Summary6 r = run_6dof(s, csv.empty() ? nullptr : &trace);
   if (!csv.empty()) {
-    const std::string why = write_file_atomic(csv, trace_csv(trace));
-    if (!why.empty()) {
-      std::fprintf(stderr, "ntrfc-6dof: %s\n", why.c_str());
+    const std::string err = write_file_atomic(csv, trace_csv(trace));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-6dof: %s\n", err.c_str());
       return kExitIo;
     }
   }
@@ -241,6 +266,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s: %s\n", s.source.c_str(), r.error.c_str());
     return kExitRunFailed;
   }
-  std::printf("%s\n", json ? summary_json(s, r).c_str() : summary_text(s, r).c_str());
+  std::printf("%s\n", json_out ? summary_json(s, r).dump().c_str() : summary_text(s, r).c_str());
   return r.ticks == 0 || r.any_nan ? kExitRunFailed : 0;
 }

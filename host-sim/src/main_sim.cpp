@@ -8,11 +8,15 @@
 // frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
 #include <poll.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "ntrfc/config/board_config.hpp"
+#include "ntrfc/config/cli.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
@@ -21,45 +25,35 @@
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
-
-int usage() {
-  std::fprintf(stderr, "usage: ntrfc-sim --board BOARD.toml --scenario SCENARIO.toml [--can IFACE] [--idle-timeout S] [--json]\n");
-  return 2;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ntrfc;
+  using json = nlohmann::ordered_json;
   std::string board_path, scenario_path, iface;
   double idle_timeout_s = 10;
-  bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) return false;
-      out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--board" && value(board_path)) continue;
-    if (a == "--scenario" && value(scenario_path)) continue;
-    if (a == "--can" && value(iface)) continue;
-    if (a == "--json") {
-      json = true;
-      continue;
-    }
-    if (a == "--idle-timeout" && value(v)) {
-      char* end = nullptr;
-      idle_timeout_s = std::strtod(v.c_str(), &end);
-      if (!end || *end || !(idle_timeout_s > 0)) {
-        std::fprintf(stderr, "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got \"%s\")\n", v.c_str());
-        return 2;
-      }
-      continue;
-    }
-    return usage();
+  bool json_out = false, help_config = false;
+  CLI::App app{"ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against", "ntrfc-sim"};
+  app.add_option("--board", board_path, "the board's config (TOML): its bus layout and scaling");
+  app.add_option("--scenario", scenario_path, "the 1P scenario (TOML): the physics and the operator");
+  app.add_option("--can", iface, "the interface (default: the board config's can.interface)");
+  app.add_option("--idle-timeout", idle_timeout_s, "exit 1 after this long without a frame (s)");
+  app.add_flag("--json", json_out, "print one JSON object at the end");
+  app.add_flag("--help-config", help_config, "every field of the board config and of the 1P scenario");
+  const int rc0 = config::parse_command_line(app, argc, argv);
+  if (rc0 >= 0) return rc0;
+  if (help_config) {
+    std::printf("%s\n%s", config::board_config_schema().help().c_str(), sim::scenario_1p_schema().help().c_str());
+    return 0;
   }
-  if (board_path.empty() || scenario_path.empty()) return usage();
+  if (!(idle_timeout_s > 0) || !std::isfinite(idle_timeout_s)) {
+    std::fprintf(stderr, "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got %g)\n", idle_timeout_s);
+    return 2;
+  }
+  if (board_path.empty() || scenario_path.empty()) {
+    std::fprintf(stderr, "ntrfc-sim: --board and --scenario are needed (ntrfc-sim --help for usage)\n");
+    return 2;
+  }
   const config::BoardConfigLoad bl = config::load_board_config(board_path);
   if (!bl.ok) {
     std::fprintf(stderr, "ntrfc-sim: %s\n", bl.error.c_str());
@@ -118,12 +112,16 @@ int main(int argc, char** argv) {
     if (station.board_stopped()) break;
   }
   const auto& p = station.plant();
-  if (json) {
-    std::printf("{\"t_s\": %.4f, \"L_A\": %.6g, \"contact_force\": %.6g, \"peak_contact_force\": %.6g, \"commands_sent\": %llu, "
-                "\"reflections\": %llu, \"last_reflection\": %.4g, \"board_stopped\": %s}\n",
-                station.t_s(), p.L_A(), p.contact_force(), station.peak_contact_force_N(),
-                static_cast<unsigned long long>(station.commands_sent()), static_cast<unsigned long long>(station.reflections()),
-                station.last_reflection_N(), station.board_stopped() ? "true" : "false");
+  if (json_out) {
+    const json o{{"t_s", station.t_s()},
+                 {"L_A", p.L_A()},
+                 {"contact_force", p.contact_force()},
+                 {"peak_contact_force", station.peak_contact_force_N()},
+                 {"commands_sent", station.commands_sent()},
+                 {"reflections", station.reflections()},
+                 {"last_reflection", station.last_reflection_N()},
+                 {"board_stopped", station.board_stopped()}};
+    std::printf("%s\n", o.dump().c_str());
   } else {
     std::printf("ntrfc-sim: t = %.3f s, L_A = %.6f m, contact force %.4f N (peak %.4f N), %llu commands, %llu reflections\n",
                 station.t_s(), p.L_A(), p.contact_force(), station.peak_contact_force_N(),

@@ -33,7 +33,7 @@ std::string write_file_atomic(const std::string& path, const std::string& conten
   return "";
 }
 
-std::string json_number(double v) {
+std::string csv_number(double v) {
   if (!std::isfinite(v)) return "null";
   char b[64];
   std::snprintf(b, sizeof b, "%.9g", v);

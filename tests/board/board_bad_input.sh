@@ -24,8 +24,9 @@ expect 2 "command line (--ntrfc.k_F): ntrfc.k_F: must be in \[-1000, 0\] (got 0.
 expect 2 "command line (--joint\[0\].node): joint\[0\].node: must be in \[1, 127\] (got 200)" -- "$board" "$config" --joint[0].node=200 --log.candump="$work/bus.log"
 expect 2 "command line (--board.rt_priority): board.rt_priority: must be an integer" -- "$board" "$config" --board.rt_priority=high --log.candump="$work/bus.log"
 expect 2 "$work/missing.toml: cannot read the file: No such file" -- "$board" "$work/missing.toml"
-expect 2 "usage: ntrfc-board" -- "$board"
-expect 2 "ntrfc-sim: --idle-timeout: must be a number of seconds > 0" -- "$sim" --board "$config" --scenario "$scenario" --idle-timeout -1
+expect 2 "ntrfc-board: a board config is needed (ntrfc-board --help for usage)" -- "$board"
+expect 2 "ntrfc-board: --verbose: unknown option" -- "$board" "$config" --verbose
+expect 2 "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got -1)" -- "$sim" --board "$config" --scenario "$scenario" --idle-timeout -1
 expect 2 "ntrfc-sim: $config: " -- "$sim" --board "$config" --scenario "$config"
 expect 1 "servo amplifiers socket: nocan7: " -- "$board" "$config" --can.interface=nocan7 --log.candump="$work/bus.log"
 exit $((fails > 0))

@@ -16,12 +16,39 @@ expect_refusal "missing field" "$work/short.toml: plant.c_A: missing" run "$work
 expect_refusal "tune bad range" "--kF-from, --kF-to" tune "$scenarios/1p_paper.toml" --kF-from=-0.01 --kF-to=-0.1
 expect_refusal "tune positive k_F" "fma.k_F = 0.5" tune "$scenarios/1p_paper.toml" --fma.k_F=0.5
 
-# And a good run does write its file, and --json prints one JSON object.
-"$bin" run "$scenarios/1p_paper.toml" --json --csv "$work/good.csv" >"$work/json" || { echo "FAIL good run"; fail=$((fail + 1)); }
-if [[ -s $work/good.csv ]] && grep -q '"f_Mss_N": -4.444' "$work/json" && [[ $(wc -l <"$work/json") -eq 1 ]]; then
+expect_refusal "unknown option" "--frobnicate: unknown option" run "$scenarios/1p_paper.toml" --frobnicate=1
+expect_refusal "no value" "--plant.m: expected --section.field=value" run "$scenarios/1p_paper.toml" --plant.m
+
+# And a good run does write its file, and --json prints one valid JSON object, whatever the
+# scenario's path holds (a quote, a double quote, a backslash, a newline).
+odd="$work/it's \"odd\" \\ dir"$'\n'"x"
+mkdir -p "$odd"
+cp "$scenarios/1p_paper.toml" "$odd/s.toml"
+json_ok() {  # file [expected scenario path]
+  /usr/bin/python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+if len(sys.argv) > 2:
+    assert abs(d["f_Mss_N"] + 4.4444) < 1e-3 and d["scenario"] == sys.argv[2]
+' "$@"
+}
+for path in "$scenarios/1p_paper.toml" "$odd/s.toml"; do
+  if "$bin" run "$path" --json --csv "$work/good.csv" >"$work/json" && [[ -s $work/good.csv ]] &&
+     [[ $(wc -l <"$work/json") -eq 1 ]] && json_ok "$work/json" "$path"; then
+    passed=$((passed + 1))
+  else
+    echo "FAIL good run output ($path)"; cat "$work/json"; fail=$((fail + 1))
+  fi
+done
+if "$bin" tune "$odd/s.toml" --count=4 --refine=0 --duration=3 --json >"$work/json" && json_ok "$work/json"; then
   passed=$((passed + 1))
 else
-  echo "FAIL good run output"; cat "$work/json"; fail=$((fail + 1))
+  echo "FAIL tune --json: not one JSON object"; head -c 300 "$work/json"; fail=$((fail + 1))
+fi
+if "$bin" paper --scenarios "$scenarios" --out "$work/paper" --json >"$work/json" && json_ok "$work/json"; then
+  passed=$((passed + 1))
+else
+  echo "FAIL paper --json: not one JSON object"; head -c 300 "$work/json"; fail=$((fail + 1))
 fi
 
 echo "$passed passed, $fail failed"

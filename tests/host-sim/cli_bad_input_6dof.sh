@@ -17,13 +17,21 @@ expect_refusal "wrong type" "$work/typed.toml: run.duration: must be a number" r
 expect_refusal "hole past the board" "environment.hole_index: 5 is past the last hole" \
   run "$scenarios/6dof_peg_hole.toml" --environment.hole_index=5
 
-# And a good run writes its file, and --json prints one JSON object.
-"$bin" run "$scenarios/6dof_z.toml" --run.duration=2 --json --csv "$work/good.csv" >"$work/json" || { echo "FAIL good run"; fail=$((fail + 1)); }
-if [[ -s $work/good.csv ]] && grep -q '"ok": true' "$work/json" && [[ $(wc -l <"$work/json") -eq 1 ]]; then
-  passed=$((passed + 1))
-else
-  echo "FAIL good run output"; cat "$work/json"; fail=$((fail + 1))
-fi
+expect_refusal "unknown option" "--verbose: unknown option" run "$scenarios/6dof_z.toml" --verbose=1
+
+# And a good run writes its file, and --json prints one valid JSON object, whatever the path holds.
+odd="$work/a \"quoted\" \\ dir"
+mkdir -p "$odd"
+cp "$scenarios/6dof_z.toml" "$odd/z.toml"
+for path in "$scenarios/6dof_z.toml" "$odd/z.toml"; do
+  if "$bin" run "$path" --run.duration=2 --json --csv "$work/good.csv" >"$work/json" && [[ -s $work/good.csv ]] &&
+     [[ $(wc -l <"$work/json") -eq 1 ]] &&
+     /usr/bin/python3 -c 'import json, sys; d = json.load(open(sys.argv[1])); assert d["ok"] is True and d["scenario"] == sys.argv[2]' "$work/json" "$path"; then
+    passed=$((passed + 1))
+  else
+    echo "FAIL good run output ($path)"; cat "$work/json"; fail=$((fail + 1))
+  fi
+done
 
 echo "$passed passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -16,6 +16,7 @@
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
+#include "ntrfc/config/board_config.hpp"
 
 namespace {
 
@@ -110,4 +111,28 @@ TEST(EveryField, Scenario6Dof) {
   for (const std::string& f : sim::scenario_6dof_fields()) check_field(load, f, t);
   std::printf("6-dof scenario: %d fields, %d bad values refused in one line\n", t.fields, t.refusals);
   EXPECT_EQ(t.fields, static_cast<int>(sim::scenario_6dof_fields().size()));
+}
+
+// --help-config documents every field of every schema: its name, type, range, default and a doc.
+TEST(EveryField, HelpConfigDocumentsEveryField) {
+  auto check = [](const config::SchemaCore& schema, const std::string& help) {
+    int documented = 0;
+    for (const std::string& name : schema.names()) {
+      const std::string head = "  " + name + "  (";
+      const auto at = help.find(head);
+      ASSERT_NE(at, std::string::npos) << schema.what() << ": " << name << " is not in --help-config";
+      const std::string line = help.substr(at, help.find('\n', at) - at);
+      EXPECT_NE(line.find(")  range "), std::string::npos) << line;
+      EXPECT_NE(line.find("; default "), std::string::npos) << line;
+      const auto doc_at = help.find('\n', at) + 1;
+      const std::string doc = help.substr(doc_at, help.find('\n', doc_at) - doc_at);
+      EXPECT_GT(doc.size(), 8u) << name << ": no doc line";
+      ++documented;
+    }
+    std::printf("%s: %d fields documented\n", schema.what().c_str(), documented);
+    EXPECT_GT(documented, 15);
+  };
+  check(config::board_config_schema(), config::board_config_schema().help());
+  check(sim::scenario_1p_schema(), sim::scenario_1p_schema().help());
+  check(sim::scenario_6dof_schema(), sim::scenario_6dof_schema().help());
 }

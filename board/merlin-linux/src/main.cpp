@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -21,9 +22,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ntrfc/board/board_1p.hpp"
 #include "ntrfc/board/bus_logger.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
+#include "ntrfc/config/cli.hpp"
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/clock.hpp"
@@ -57,27 +61,32 @@ timespec to_timespec(std::int64_t ns) {
   return t;
 }
 
-int usage() {
-  std::fprintf(stderr, "usage: ntrfc-board CONFIG [--json] [--section.field=value ...]\n");
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ntrfc;
+  using json = nlohmann::ordered_json;
   std::string config_path;
-  bool json = false;
-  std::vector<std::string> overrides;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--json") json = true;
-    else if (a == "-h" || a == "--help") return usage();
-    else if (a.rfind("--", 0) == 0) overrides.push_back(a.substr(2));
-    else if (config_path.empty()) config_path = a;
-    else return usage();
+  bool json_out = false, help_config = false;
+  CLI::App app{"ntrfc-board: the NTRFC controller on an embedded Linux board with SocketCAN", "ntrfc-board"};
+  app.add_option("config", config_path, "the board config (TOML)");
+  app.add_flag("--json", json_out, "print one JSON object at the end");
+  app.add_flag("--help-config", help_config, "every field of the board config: type, unit, range, default, doc");
+  app.allow_extras();
+  app.footer("Any config field: --section.field=value, --joint[i].field=value (--help-config lists them).");
+  const int rc0 = config::parse_command_line(app, argc, argv);
+  if (rc0 >= 0) return rc0;
+  if (help_config) {
+    std::printf("%s", config::board_config_schema().help().c_str());
+    return 0;
   }
-  if (config_path.empty()) return usage();
+  std::vector<std::string> overrides;
+  std::string why = config::take_overrides(app.remaining(), overrides);
+  if (why.empty() && config_path.empty()) why = "a board config is needed";
+  if (!why.empty()) {
+    std::fprintf(stderr, "ntrfc-board: %s (ntrfc-board --help for usage)\n", why.c_str());
+    return 2;
+  }
 
   const config::BoardConfigLoad load = config::load_board_config(config_path, overrides);
   if (!load.ok) {
@@ -176,25 +185,36 @@ int main(int argc, char** argv) {
 
   const double expected = b.xdot_C() / b.k_F();
   const double mean_f = b.mean_F_M(500);
-  if (json) {
-    std::printf(
-        "{\"phase\": \"%s\", \"fault\": \"%s\", \"ticks\": %llu, \"running_ticks\": %llu, \"held_steps\": %llu, "
-        "\"overruns\": %llu, \"resyncs\": %llu, \"max_wake_late_us\": %.1f, \"max_tick_us\": %.1f, \"sched_fifo\": %s, "
-        "\"xdot_C\": %.6g, \"k_F\": %.6g, \"F_M_mean_last_500\": %.6g, \"F_expected\": %.6g, \"frames_logged\": %llu, "
-        "\"frames_log_dropped\": %llu, "
-        "\"supervisor\": \"%s\", \"supervisor_reason\": \"%s\", \"supervisor_transitions\": %u}\n",
-        hal::to_string(b.phase()), b.fault_reason().c_str(), static_cast<unsigned long long>(b.ticks()),
-        static_cast<unsigned long long>(b.running_ticks()), static_cast<unsigned long long>(b.held_steps()),
-        static_cast<unsigned long long>(overruns), static_cast<unsigned long long>(resyncs), max_wake_late_ns * 1e-3,
-        max_tick_ns * 1e-3, fifo ? "true" : "false", b.xdot_C(), b.k_F(), mean_f, expected,
-        static_cast<unsigned long long>(logged), static_cast<unsigned long long>(log_dropped), to_string(b.supervisor().state()), to_string(b.supervisor().last_reason()),
-        b.supervisor().transitions());
+  if (json_out) {
+    const json o{{"phase", hal::to_string(b.phase())},
+                 {"fault", b.fault_reason()},
+                 {"ticks", b.ticks()},
+                 {"running_ticks", b.running_ticks()},
+                 {"held_steps", b.held_steps()},
+                 {"overruns", overruns},
+                 {"resyncs", resyncs},
+                 {"max_wake_late_us", max_wake_late_ns * 1e-3},
+                 {"max_tick_us", max_tick_ns * 1e-3},
+                 {"sched_fifo", fifo},
+                 {"xdot_C", b.xdot_C()},
+                 {"k_F", b.k_F()},
+                 {"F_M_mean_last_500", std::isfinite(mean_f) ? json(mean_f) : json(nullptr)},
+                 {"F_expected", expected},
+                 {"frames_logged", logged},
+                 {"frames_log_dropped", log_dropped},
+                 {"supervisor", to_string(b.supervisor().state())},
+                 {"supervisor_reason", to_string(b.supervisor().last_reason())},
+                 {"supervisor_transitions", b.supervisor().transitions()}};
+    std::printf("%s\n", o.dump().c_str());
   } else {
     std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
                 hal::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
                 static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
                 static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
     std::printf("ntrfc-board: F_M %.4f N over the last 500 steps that ran; xdot_C / K_F = %.4f N\n", mean_f, expected);
+    if (logging)
+      std::printf("ntrfc-board: bus log: %llu frames written, %llu dropped\n", static_cast<unsigned long long>(logged),
+                  static_cast<unsigned long long>(log_dropped));
   }
   return b.phase() == board::BoardPhase::kStopped ? 0 : 1;
 }

@@ -329,7 +329,7 @@ std::string default_of(const FieldDef& f, const void* d) {
     case Kind::kNumbers:
     case Kind::kList: {
       const int n = f.size(d);
-      if (n == 0) return f.required ? "(required)" : "(none)";
+      if (n == 0) return "(none)";
       const double* v = f.numbers_const(d);
       bool same = true;
       for (int i = 1; i < n; ++i) same = same && v[i] == v[0];
@@ -363,8 +363,8 @@ void help_rows(const SchemaCore& s, const void* defaults, const std::string& pre
     const std::string name = prefix.empty() ? f.name() : prefix + "." + f.key;
     os << "  " << name << "  (" << type_of(f, defaults);
     if (!f.unit.empty()) os << ", " << f.unit;
-    os << ")  range " << range_of(f) << "; default " << (f.required ? "none, required" : default_of(f, defaults)) << "\n      "
-       << f.doc << "\n";
+    os << ")  range " << range_of(f) << "; default " << default_of(f, defaults) << (f.required ? "; required in the file" : "")
+       << "\n      " << f.doc << "\n";
   }
 }
 

@@ -1,4 +1,4 @@
-// Output helpers of the host programs: files written whole or not at all, JSON numbers.
+// Output helpers of the host programs: files written whole or not at all, CSV numbers.
 #pragma once
 
 #include <string>
@@ -9,7 +9,7 @@ namespace ntrfc::sim {
 /// a reader never sees a half-written file. Creates the parent directory. "" or the reason.
 std::string write_file_atomic(const std::string& path, const std::string& content);
 
-/// A JSON number, or null for NaN/Inf.
-std::string json_number(double v);
+/// A number for a CSV cell (%.9g), or "null" for NaN/Inf (the plots read it as missing).
+std::string csv_number(double v);
 
 }  // namespace ntrfc::sim
