@@ -27,7 +27,7 @@ if(NOT NTRFC_BARE_METAL)
   target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   find_package(CLI11 REQUIRED)           # Debian's libcli11-dev: the host programs' command lines
   find_package(nlohmann_json 3 REQUIRED)  # Debian's nlohmann-json3-dev: every JSON output
-  target_link_libraries(ntrfc_config PUBLIC CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus)
+  target_link_libraries(ntrfc_config PUBLIC ntrfc::firmware CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus)
   target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
 endif()
 

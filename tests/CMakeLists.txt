@@ -24,7 +24,8 @@ ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_fixed_6dof.cpp
   firmware/test_supervisor.cpp
   firmware/test_controller_6dof.cpp
-  firmware/test_limits.cpp)
+  firmware/test_limits.cpp
+  firmware/test_arms.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
 

@@ -31,6 +31,7 @@ template NtrfcRates<double, 6> ntrfc_law(const NtrfcLawParams<double, 6>&,
 }  // namespace ntrfc
 
 #include "ntrfc/resolved_rate.hpp"
+#include "ntrfc/arms.hpp"
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
@@ -53,6 +54,10 @@ template ChainModel<float, 6> puma560<float>();
 template ChainModel<double, 6> puma560<double>();
 template ChainModel<float, 6> merlin_mr6500<float>();
 template ChainModel<double, 6> merlin_mr6500<double>();
+// The arm registry under the firmware's flags.
+template ChainModel<float, 6> ArmDescription::chain_as<float, 6>() const;
+template ChainModel<double, 7> ArmDescription::chain_as<double, 7>() const;
+const ArmDescription* (*const kFindArm)(const char*) = &find_arm;
 // The 6-dof controller: the same NtrfcController with the serial-chain kinematics policy.
 template class NtrfcController<float, SerialChainKinematics<float, 6>>;
 template class NtrfcController<double, SerialChainKinematics<double, 6>>;

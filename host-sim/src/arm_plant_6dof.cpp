@@ -10,15 +10,10 @@
 #include <mujoco/mujoco.h>
 
 #include "ntrfc/config/schema.hpp"
-#include "ntrfc/robots.hpp"
+#include "ntrfc/arms.hpp"
 
 namespace ntrfc::sim {
 namespace {
-
-// Link masses (kg): the PUMA 560's published values (Armstrong, Khatib and Burdick 1986, as in
-// Corke's mdl_puma560) for links 2-6, a Merlin-like estimate for the turret (docs/sim-6dof.md).
-constexpr double kLinkMassKg[6] = {10.0, 17.4, 4.8, 0.82, 0.34, 0.09};
-constexpr double kLinkRadiusM[6] = {0.09, 0.07, 0.05, 0.04, 0.03, 0.025};
 
 std::string v3(const Vec3<double>& v) {
   std::ostringstream os;
@@ -110,7 +105,7 @@ void environment(std::ostringstream& x, const Scenario6& s) {
 template <class S>
 SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s) {
   SerialChainConfig<S, 6> c;
-  c.chain = merlin_mr6500<S>();
+  c.chain = s.arm_description().chain_as<S, 6>();
   const Transform<double> T_F_T = tool_in_flange(s);
   c.T_F_T.R = T_F_T.R.cast<S>();
   c.T_F_T.p = T_F_T.p.cast<S>();
@@ -128,10 +123,11 @@ template SerialChainConfig<double, 6> lab_kinematics<double>(const Scenario6&);
 template SerialChainConfig<float, 6> lab_kinematics<float>(const Scenario6&);
 
 std::string lab_mjcf(const Scenario6& s) {
-  const ChainModel<double, 6> chain = merlin_mr6500<double>();
+  const ArmDescription& arm = s.arm_description();
+  const ChainModel<double, 6> chain = arm.chain_as<double, 6>();
   std::ostringstream x;
   x.precision(12);
-  x << "<mujoco model='ntrfc_lab'>\n"
+  x << "<mujoco model='ntrfc_lab_" << arm.name << "'>\n"
     << "  <compiler angle='radian' inertiafromgeom='auto'/>\n"
     << "  <option timestep='" << num(s.physics_step_s) << "' gravity='0 0 -9.80665' integrator='Euler' noslip_iterations='5'/>\n"
     << "  <default><geom contype='0' conaffinity='0' condim='3'/></default>\n"
@@ -149,11 +145,11 @@ std::string lab_mjcf(const Scenario6& s) {
       << num(s.joint_friction_Nm[static_cast<size_t>(i)]) << "'/>\n";
     const Vec3<double> next = i < 5 ? chain.joints[static_cast<size_t>(i + 1)].origin.p : chain.T_last_F.p;
     if (next.norm() > 1e-6) {
-      x << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(next) << "' size='" << kLinkRadiusM[i] << "' mass='"
-        << kLinkMassKg[i] << "' rgba='0.8 0.45 0.1 1'/>\n";
+      x << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(next) << "' size='" << arm.link_radius_m[static_cast<size_t>(i)]
+        << "' mass='" << arm.link_mass_kg[static_cast<size_t>(i)] << "' rgba='0.8 0.45 0.1 1'/>\n";
     } else {
-      x << ind << "  <geom type='sphere' size='" << kLinkRadiusM[i] << "' mass='" << kLinkMassKg[i]
-        << "' rgba='0.8 0.45 0.1 1'/>\n";
+      x << ind << "  <geom type='sphere' size='" << arm.link_radius_m[static_cast<size_t>(i)] << "' mass='"
+        << arm.link_mass_kg[static_cast<size_t>(i)] << "' rgba='0.8 0.45 0.1 1'/>\n";
     }
     ++open;
   }
@@ -274,7 +270,7 @@ std::string ArmPlant6::load(const Scenario6& s) {
   for (int i = 0; i < 6; ++i) d_->qfrc_applied[dadr_[static_cast<size_t>(i)]] = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
   mj_forward(m_, d_);
   Q6 qs = q();
-  T_B_T0_ = forward_kinematics<double, 6>(merlin_mr6500<double>(), qs) * tool_in_flange(s);
+  T_B_T0_ = forward_kinematics<double, 6>(s.arm_description().chain_as<double, 6>(), qs) * tool_in_flange(s);
   return "";
 }
 

@@ -1,4 +1,5 @@
-// ntrfc-6dof: the paper's section-4 laboratory (Merlin arm, wrist F/T sensor, peg on a spring,
+// ntrfc-6dof: the paper's section-4 laboratory (an arm of the registry, the Merlin by default;
+// wrist F/T sensor, peg on a spring,
 // taskboard) on MuJoCo, the firmware's control tick unchanged behind the HAL.
 //
 //   ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]
@@ -144,7 +145,7 @@ std::string trace_csv(const Trace6& t) {
 }
 
 // The paper's section 4: each run with its CSV in `out`, one table on stdout.
-int paper(const std::string& dir, const std::string& out) {
+int paper(const std::string& dir, const std::string& out, const std::vector<std::string>& common) {
   struct Run {
     const char* file;
     const char* csv;
@@ -165,7 +166,9 @@ int paper(const std::string& dir, const std::string& out) {
   int status = 0;
   for (size_t i = 0; i < sizeof runs / sizeof runs[0]; ++i) {
     const Run& r = runs[i];
-    const Scenario6Load l = load_scenario_6dof(dir + "/" + r.file, r.overrides);
+    std::vector<std::string> overrides = common;
+    overrides.insert(overrides.end(), r.overrides.begin(), r.overrides.end());
+    const Scenario6Load l = load_scenario_6dof(dir + "/" + r.file, overrides);
     if (!l.ok) {
       std::fprintf(stderr, "%s\n", l.error.c_str());
       return kExitBadInput;
@@ -217,27 +220,30 @@ int main(int argc, char** argv) {
   CLI::App app{"ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL", "ntrfc-6dof"};
   app.require_subcommand(0, 1);
   bool help_config = false, json_out = false;
-  std::string scenario, csv, mjcf, dir, out;
+  std::string scenario, csv, mjcf, dir, out, arm;
   app.add_flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
   CLI::App* run = app.add_subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
   run->add_option("scenario", scenario, "the scenario file (TOML)")->required();
   run->add_flag("--json", json_out, "print one JSON object");
   run->add_option("--csv", csv, "write a row per control tick here (the columns of tools/plot_6dof.py)");
   run->add_option("--mjcf", mjcf, "write the generated MuJoCo model here");
+  run->add_option("--arm", arm, "the arm (arm.model): merlin_mr6500, puma560");
   run->allow_extras();
   run->footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
   CLI::App* paper_cmd = app.add_subcommand("paper", "the paper's section 4: every run, a table, CSVs");
   paper_cmd->add_option("--scenarios", dir, "the folder of the 6dof_*.toml scenarios")->required();
   paper_cmd->add_option("--out", out, "where the CSVs go")->required();
+  paper_cmd->add_option("--arm", arm, "run every scenario on this arm (arm.model)");
   const int rc = ntrfc::config::parse_command_line(app, argc, argv);
   if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
   if (help_config) {
     std::printf("%s", scenario_6dof_schema().help().c_str());
     return 0;
   }
-  if (paper_cmd->parsed()) return paper(dir, out);
-  if (!run->parsed()) return bad_input("a command is needed: run or paper");
   std::vector<std::string> overrides;
+  if (!arm.empty()) overrides.push_back("arm.model=\"" + arm + "\"");
+  if (paper_cmd->parsed()) return paper(dir, out, overrides);
+  if (!run->parsed()) return bad_input("a command is needed: run or paper");
   const std::string why = ntrfc::config::take_overrides(run->remaining(), overrides);
   if (!why.empty()) return bad_input(why);
   const Scenario6Load load = load_scenario_6dof(scenario, overrides);

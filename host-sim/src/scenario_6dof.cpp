@@ -20,6 +20,17 @@ std::string fmt(double v) {
   return b;
 }
 
+/// The registry's arms a 6-dof laboratory can run.
+const std::vector<std::string>& six_dof_arms() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const ArmDescription& a : arms())
+      if (a.dof == 6) v.push_back(a.name);
+    return v;
+  }();
+  return names;
+}
+
 config::Schema<Scenario6> make_schema() {
   using S = Scenario6;
   config::Schema<S> s("6-dof scenario");
@@ -29,12 +40,20 @@ config::Schema<Scenario6> make_schema() {
   s.number("run", "physics_step", &S::physics_step_s, "s", pos, "MuJoCo step; divides the control period");
   s.choice("run", "scalar", &S::scalar, {"double", "float"}, "the firmware core's scalar (the 6-dof fixed-point path is not run here)");
   s.integer("run", "seed", &S::seed, 0, 2147483647, "", "the sensor noise's seed");
-  s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg);
-  s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint");
-  s.array("arm", "joint_damping_Nms", &S::joint_damping_Nms, "N m s", nonneg, "viscous friction B G^2 per joint");
-  s.array("arm", "joint_friction_Nm", &S::joint_friction_Nm, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)");
-  s.array("tool", "xyz_m", &S::tool_xyz_m, "m", any, "tool point (peg tip centre) in the flange frame");
-  s.array("tool", "rpy_deg", &S::tool_rpy_rad, "deg", any, "tool orientation in the flange frame; its X is the peg's axis", kDeg);
+  s.choice_at("arm", "model", six_dof_arms(), [](S& x, int i) { x.arm = six_dof_arms()[static_cast<std::size_t>(i)]; },
+              [](const S& x) {
+                const auto& w = six_dof_arms();
+                for (std::size_t i = 0; i < w.size(); ++i)
+                  if (w[i] == x.arm) return static_cast<int>(i);
+                return -1;
+              },
+              "the arm (firmware/include/ntrfc/arms.hpp); the fields below default to its own values");
+  s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg).default_note = "the arm's";
+  s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint").default_note = "the arm's";
+  s.array("arm", "joint_damping_Nms", &S::joint_damping_Nms, "N m s", nonneg, "viscous friction B G^2 per joint").default_note = "the arm's";
+  s.array("arm", "joint_friction_Nm", &S::joint_friction_Nm, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)").default_note = "the arm's";
+  s.array("tool", "xyz_m", &S::tool_xyz_m, "m", any, "tool point (peg tip centre) in the flange frame").default_note = "the arm's";
+  s.array("tool", "rpy_deg", &S::tool_rpy_rad, "deg", any, "tool orientation in the flange frame; its X is the peg's axis", kDeg).default_note = "the arm's";
   s.number("tool", "holder_mass_kg", &S::holder_mass_kg, "kg", pos, "the L-shaped holder");
   s.number("tool", "peg_mass_kg", &S::peg_mass_kg, "kg", pos, "the peg");
   s.number("tool", "peg_length_m", &S::peg_length_m, "m", pos, "the peg's length");
@@ -52,11 +71,11 @@ config::Schema<Scenario6> make_schema() {
   s.choice("servo", "mode", &S::servo_mode, {"csp", "torque"}, "position-mode amplifiers, or the firmware's PD through torque commands");
   s.number("servo", "bandwidth_hz", &S::bandwidth_hz, "Hz", pos, "CSP position loop bandwidth");
   s.number("servo", "damping_ratio", &S::damping_ratio, "", pos, "CSP position loop damping");
-  s.array("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, "deg/s", pos, "joint rate limits", kDeg);
-  s.array("servo", "torque_limit_Nm", &S::torque_limit_Nm, "N m", pos, "amplifier torque limits");
+  s.array("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, "deg/s", pos, "joint rate limits", kDeg).default_note = "the arm's";
+  s.array("servo", "torque_limit_Nm", &S::torque_limit_Nm, "N m", pos, "amplifier torque limits").default_note = "the arm's";
   s.number("servo", "following_error_deg", &S::following_error_rad, "deg", pos, "the amplifiers' own following-error fault", kDeg);
-  s.array("servo", "kP_Nm_per_rad", &S::kP_Nm_per_rad, "N m/rad", nonneg, "the firmware's PD (torque mode)");
-  s.array("servo", "kD_Nms_per_rad", &S::kD_Nms_per_rad, "N m s/rad", nonneg, "the firmware's PD (torque mode)");
+  s.array("servo", "kP_Nm_per_rad", &S::kP_Nm_per_rad, "N m/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
+  s.array("servo", "kD_Nms_per_rad", &S::kD_Nms_per_rad, "N m s/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
   s.array("ntrfc", "K_F_lin_in_per_lbf_s", &S::K_F_lin_m_per_Ns, "in/(lbf s)",
           Range::non_positive("(K_F > 0 is unstable, paper Eq. 9)"), "FMA gain on the forces", kKF);
   s.array("ntrfc", "K_F_ang_rad_per_Nms", &S::K_F_ang_rad_per_Nms, "rad/(N m s)",
@@ -100,6 +119,7 @@ config::Schema<Scenario6> make_schema() {
   s.number("supervisor", "ft_range_Nm", &S::ft_range_Nm, "N m", pos, "|F_S| at or beyond: saturated (moments)");
   s.number("supervisor", "following_error_deg", &S::sup_following_error_deg, "deg", pos, "|theta_C - theta_A| beyond this: fault");
   s.integer("supervisor", "overruns_in_row", &S::overruns_in_row, 1, 60000, "", "deadline overruns in a row: fault");
+  s.complete([](S& x) { x.fill_from_arm(); });
   s.validate([](const S& x) { return validate_scenario_6dof(x); });
   return s;
 }
@@ -131,13 +151,13 @@ std::string validate_scenario_6dof(const Scenario6& s) {
       if (s.peg_diameter_m + c > 0.04) return "environment.hole_clearance_m: holes wider than 40 mm do not fit the board's 50 mm pitch";
     }
   }
+  const ArmDescription& arm = s.arm_description();
   for (int i = 0; i < 6; ++i) {
     const double q = s.start_q_rad[static_cast<size_t>(i)];
-    static const double lo[6] = {-4.537856, -2.356194, -2.356194, -3.141593, -1.570796, -3.141593};
-    static const double hi[6] = {0.523599, 2.356194, 2.356194, 3.141593, 1.570796, 3.141593};
-    if (q < lo[i] || q > hi[i])
+    const JointModel<double>& j = arm.chain.joints[static_cast<size_t>(i)];
+    if (!(q >= j.lower && q <= j.upper))
       return "arm.start_q_deg: joint " + std::to_string(i + 1) + " at " + fmt(q / kDeg) + " deg is outside its range [" +
-             fmt(lo[i] / kDeg) + ", " + fmt(hi[i] / kDeg) + "]";
+             fmt(j.lower / kDeg) + ", " + fmt(j.upper / kDeg) + "] (" + arm.name + ")";
   }
   if (s.master_timeout_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.master_timeout_ms: more than 60000 control ticks";
   if (s.ft_frozen_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.ft_frozen_ms: more than 60000 control ticks";
@@ -150,6 +170,33 @@ std::string validate_scenario_6dof(const Scenario6& s) {
     }
   }
   return "";
+}
+
+const ArmDescription& Scenario6::arm_description() const {
+  const ArmDescription* a = find_arm(arm.c_str());
+  return a && a->dof == 6 ? *a : *find_arm("merlin_mr6500");
+}
+
+void Scenario6::fill_from_arm() {
+  const ArmDescription& a = arm_description();
+  auto fill6 = [](Arr6& v, const ArmArray& from) {
+    for (std::size_t i = 0; i < 6; ++i)
+      if (std::isnan(v[i])) v[i] = from[i];
+  };
+  fill6(start_q_rad, a.start_q);
+  fill6(armature_kgm2, a.armature_kgm2);
+  fill6(joint_damping_Nms, a.damping_Nms);
+  fill6(joint_friction_Nm, a.friction_Nm);
+  fill6(torque_limit_Nm, a.torque_limit_Nm);
+  fill6(kP_Nm_per_rad, a.kP_Nm_per_rad);
+  fill6(kD_Nms_per_rad, a.kD_Nms_per_rad);
+  for (std::size_t i = 0; i < 6; ++i)
+    if (std::isnan(velocity_limit_rad_s[i])) velocity_limit_rad_s[i] = a.chain.joints[i].max_rate;
+  // The tool: the arm's, where the file names neither coordinate.
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (std::isnan(tool_xyz_m[i])) tool_xyz_m[i] = a.tool_xyz[i];
+    if (std::isnan(tool_rpy_rad[i])) tool_rpy_rad[i] = a.tool_rpy[i];
+  }
 }
 
 // Fields absent from the file keep Scenario6's defaults (docs/sim-6dof.md, --help-config).

@@ -27,9 +27,10 @@ Scenario6 load(const char* name, const std::vector<std::string>& overrides = {})
 }  // namespace
 
 // One source: the simulated arm's tool point and the firmware's forward kinematics agree at
-// random poses (the spring at rest).
+// random poses (the spring at rest), for every 6-dof arm of the registry.
 TEST(Sim6Model, MujocoToolPointMatchesFirmwareKinematics) {
-  Scenario6 s = load("6dof_corner.toml", {"environment.kind=\"none\""});
+ for (const char* arm : {"merlin_mr6500", "puma560"}) {
+  Scenario6 s = load("6dof_corner.toml", {"environment.kind=\"none\"", std::string("arm.model=\"") + arm + "\""});
   const SerialChainConfig<double, 6> kin = lab_kinematics(s);
   std::srand(7);
   for (int trial = 0; trial < 20; ++trial) {
@@ -45,9 +46,10 @@ TEST(Sim6Model, MujocoToolPointMatchesFirmwareKinematics) {
     mj_forward(plant.model(), d);
     Q6 q = plant.q();
     const Transform<double> T = forward_kinematics<double, 6>(kin.chain, q) * kin.T_F_T;
-    EXPECT_LT((plant.peg_tip_B() - T.p).norm(), 1e-9) << "trial " << trial;
-    EXPECT_LT((plant.peg_axis_B() - T.R.col(0)).norm(), 1e-9) << "trial " << trial;
+    EXPECT_LT((plant.peg_tip_B() - T.p).norm(), 1e-9) << arm << " trial " << trial;
+    EXPECT_LT((plant.peg_axis_B() - T.R.col(0)).norm(), 1e-9) << arm << " trial " << trial;
   }
+ }
 }
 
 // The sensor reads the wrench on the arm: at rest, in free space, it is the payload's weight,
@@ -99,6 +101,20 @@ TEST(Sim6Paper, CornerSteadyForcesAreRateOverKF) {
   EXPECT_GT(r.max_contact_N, 10.0) << "the corner was never touched";
   // The X face sits behind the physical spring: it is compressed by about F_x / k.
   EXPECT_NEAR(-r.spring_final_m, -r.F_ss_N[0] / s.spring_N_per_m, 0.2 * std::abs(r.F_ss_N[0]) / s.spring_N_per_m);
+}
+
+// The laboratory is generated for any arm of the registry: the same corner on the PUMA 560 (its
+// chain, start pose and dynamics from arms.hpp; the same holder, peg and board): within 3% of
+// v_C/K_F on every axis, and the lab's model is the PUMA's (its tool point at the PUMA's FK).
+TEST(Sim6Paper, CornerOnThePuma560) {
+  const Scenario6 s = load("6dof_corner.toml", {"arm.model=puma560"});
+  EXPECT_EQ(s.arm, "puma560");
+  EXPECT_EQ(s.start_q_rad[2], find_arm("puma560")->start_q[2]);
+  EXPECT_NE(lab_mjcf(s).find("ntrfc_lab_puma560"), std::string::npos);
+  const Summary6 r = run_6dof(s);
+  expect_steady_forces(r, 3.0, "PUMA corner");
+  EXPECT_EQ(r.held_ticks, 0);
+  EXPECT_GT(r.max_contact_N, 10.0) << "the corner was never touched";
 }
 
 // Figs. 12a-c: Z alone at -0.14 in/s: 16.9 lbf, and nothing on the axes not in contact.
@@ -204,6 +220,8 @@ TEST(Sim6Scenario, BadInputsGetOneLine) {
       {{"ft.tare=1"}, "ft.tare: must be true or false"},
       {{"run.seed=-4"}, "run.seed: must be in [0, 2147483647] (got -4)"},
       {{"tool.colour=3"}, "tool.colour: unknown field"},
+      {{"arm.model=\"ur5\""}, "arm.model: must be \"merlin_mr6500\" or \"puma560\" (got \"ur5\")"},
+      {{"arm.model=\"puma560\"", "arm.start_q_deg=[0, 45, 60, 0, 45, 0]"}, "arm.start_q_deg: joint 3 at 60 deg is outside its range [-225, 45] (puma560)"},
       {{"servo.bandwidth_hz=200"}, "servo.bandwidth_hz: too high for run.physics_step"},
   };
   for (const Case& c : cases) {

@@ -14,6 +14,19 @@ double JointConfig::counts_per_unit() const {
 
 BoardConfig::BoardConfig() { ft_matrix.fill(std::numeric_limits<double>::quiet_NaN()); }
 
+const std::vector<std::string>& board_models() {
+  static const std::vector<std::string> m = [] {
+    std::vector<std::string> v;
+    for (const ArmDescription& a : arms()) v.push_back(a.name);
+    return v;
+  }();
+  return m;
+}
+
+const ArmDescription& BoardConfig::arm() const {
+  return arms()[model >= 0 && static_cast<std::size_t>(model) < arms().size() ? static_cast<std::size_t>(model) : 0];
+}
+
 const char* BoardConfig::model_name() const {
   return model >= 0 && static_cast<std::size_t>(model) < board_models().size() ? board_models()[static_cast<std::size_t>(model)].c_str()
                                                                                  : "?";
@@ -63,6 +76,9 @@ Schema<JointConfig> joint_schema() {
 }
 
 std::string validate(const BoardConfig& c) {
+  if (c.joint_count() != 1)
+    return "board.model: the Linux board runs the 1p model so far (\"" + std::string(c.model_name()) +
+           "\": the 6-dof board over CAN is issue 13)";
   if (c.can_interface.empty() || c.can_interface.size() > 15) return "can.interface: must be an interface name of 1 to 15 characters";
   if (c.heartbeat_timeout_ms <= c.heartbeat_producer_ms)
     return "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms (" + std::to_string(c.heartbeat_producer_ms) + ")";
@@ -111,7 +127,7 @@ Schema<BoardConfig> make_schema() {
   Schema<C> s("board config");
   auto axes = [](const C& c) { return c.cart_axes(); };
   auto joints = [](const C& c) { return c.joint_count(); };
-  s.choice("board", "model", &C::model, board_models(), "the model the board runs (the 6-dof arms come with issue 13)").required = true;
+  s.choice("board", "model", &C::model, board_models(), "the arm the board runs, from the registry (firmware/include/ntrfc/arms.hpp); the Linux board runs 1p so far").required = true;
   s.number("board", "control_rate", &C::control_rate_hz, "Hz", Range::closed(10, 10000),
            "control rate; a whole number of ms per period (the amplifiers' interpolation period)")
       .required = true;

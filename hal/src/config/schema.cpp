@@ -295,6 +295,7 @@ std::string SchemaCore::load(const std::string& path, const std::vector<std::str
       if (!why.empty()) return one_line(why);
     }
   }
+  if (complete_) complete_(target);
   if (validate_) {
     why = validate_(target);
     if (!why.empty()) {
@@ -324,6 +325,7 @@ std::string type_of(const FieldDef& f, const void* defaults) {
 }
 
 std::string default_of(const FieldDef& f, const void* d) {
+  if (!f.default_note.empty()) return f.default_note;
   switch (f.kind) {
     case Kind::kNumber: return fmt(*f.numbers_const(d) / f.to_si);
     case Kind::kNumbers:

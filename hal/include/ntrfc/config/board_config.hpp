@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ntrfc/arms.hpp"
 #include "ntrfc/config/schema.hpp"
 
 namespace ntrfc::config {
@@ -35,7 +36,7 @@ struct BoardConfig {
   std::string source;  ///< the file it came from, for messages
 
   // [board]
-  int model = 0;                  ///< index into kBoardModels ("1p": one prismatic joint, the paper's device)
+  int model = 0;                  ///< index into arms() (firmware/include/ntrfc/arms.hpp): "1p", the paper's device
   double control_rate_hz = 1000;
   double duration_s = 0;          ///< 0: run until SIGINT/SIGTERM
   int rt_priority = 80;           ///< SCHED_FIFO priority (1..99)
@@ -93,17 +94,16 @@ struct BoardConfig {
 
   BoardConfig();
   const char* model_name() const;
-  int cart_axes() const { return model == 0 ? 1 : 6; }
-  int joint_count() const { return model == 0 ? 1 : 6; }
+  /// The arm the board drives.
+  const ArmDescription& arm() const;
+  int joint_count() const { return arm().dof; }
+  int cart_axes() const { return joint_count() == 1 ? 1 : 6; }
   double period_s() const { return 1.0 / control_rate_hz; }
   int ticks(double ms) const;
 };
 
-/// The board models a Linux board runs (board.model).
-inline const std::vector<std::string>& board_models() {
-  static const std::vector<std::string> m = {"1p"};
-  return m;
-}
+/// The names board.model takes: every arm of the registry.
+const std::vector<std::string>& board_models();
 
 struct BoardConfigLoad {
   bool ok = false;

@@ -42,6 +42,7 @@ struct FieldDef {
   Kind kind = Kind::kNumber;
   std::string unit;  ///< the file's unit ("Hz", "in/(lbf s)"); values are stored in SI
   std::string doc;
+  std::string default_note;  ///< shown instead of the value when the default is derived ("the arm's")
   Range range;       ///< in the file's unit
   bool required = false;
   double to_si = 1;  ///< file unit -> SI
@@ -98,6 +99,7 @@ class SchemaCore {
   std::string what_;
   std::vector<FieldDef> fields_;
   std::vector<TableArrayDef> tables_;
+  std::function<void(void*)> complete_;               ///< fills what the read values imply (defaults that depend on them)
   std::function<std::string(const void*)> validate_;  ///< "section.field: reason" or ""
 };
 
@@ -203,6 +205,11 @@ class Schema : public SchemaCore {
       return &r;
     };
     tables_.push_back(std::move(d));
+  }
+  /// After every field is read, before the check: fill defaults that depend on what was read
+  /// (e.g. an arm's own values where the file gives none).
+  void complete(std::function<void(T&)> c) {
+    complete_ = [c](void* t) { c(*static_cast<T*>(t)); };
   }
   /// The cross-field check: "section.field: reason" or "".
   void validate(std::function<std::string(const T&)> v) {

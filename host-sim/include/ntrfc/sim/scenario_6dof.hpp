@@ -1,6 +1,9 @@
-// A 6-dof scenario: the paper's section-4 laboratory (a Merlin arm with a wrist F/T sensor, the
-// L-shaped peg holder with its spring along the peg's X axis, a taskboard) on MuJoCo, read from a
-// TOML file (host-sim/scenarios/6dof_*.toml), each field overridable as --section.field=value.
+// A 6-dof scenario: the paper's section-4 laboratory (an arm from the registry, arms.hpp — the
+// Merlin MR6500 by default — with a wrist F/T sensor, the L-shaped peg holder with its spring
+// along the peg's X axis, a taskboard) on MuJoCo, read from a TOML file
+// (host-sim/scenarios/6dof_*.toml), each field overridable as --section.field=value. The arm's
+// own values (start pose, joint dynamics, limits, gains, the tool's place) are the defaults of the
+// fields that carry them.
 //
 // Units: SI inside. The file uses the paper's English units where the paper gives its numbers
 // (operator.linear_in_per_s, ntrfc.K_F_lin_in_per_lbf_s) and degrees for angles; the field's
@@ -9,9 +12,11 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "ntrfc/arms.hpp"
 #include "ntrfc/config/schema.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 
@@ -22,6 +27,15 @@ inline constexpr double kNewtonPerLbf = 4.4482216152605;
 
 using Arr3 = std::array<double, 3>;
 using Arr6 = std::array<double, 6>;
+
+inline Arr3 nan3() {
+  const double n = std::numeric_limits<double>::quiet_NaN();
+  return {n, n, n};
+}
+inline Arr6 nan6() {
+  const double n = std::numeric_limits<double>::quiet_NaN();
+  return {n, n, n, n, n, n};
+}
 
 enum class ServoMode { kCsp, kTorque };
 enum class MasterKind { kScripted, kPhantom };
@@ -37,15 +51,16 @@ struct Scenario6 {
   ScalarKind scalar = ScalarKind::kDouble;  ///< double or float (the 6-dof fixed-point path is MixedPrecision, not run here)
   std::uint64_t seed = 1;
 
-  // [arm] the Merlin MR6500 (firmware/include/ntrfc/robots.hpp) with the estimates of docs/sim-6dof.md
-  Arr6 start_q_rad{0, 0.174532925199, -0.174532925199, 0, 0.523598775598, 0};  ///< file: start_q_deg
-  Arr6 armature_kgm2{0.784, 2.325, 0.577, 0.191, 0.171, 0.194};  ///< reflected rotor inertia J_m G^2 (PUMA 560)
-  Arr6 joint_damping_Nms{5.80, 9.50, 3.98, 0.412, 0.427, 0.216};  ///< viscous friction B G^2 (PUMA 560)
-  Arr6 joint_friction_Nm{26.0, 10.6, 6.36, 1.07, 0.853, 0.555};  ///< Coulomb |T_c| G (PUMA 560), MuJoCo frictionloss
+  // [arm] an arm of the registry (arms.hpp) with the estimates of docs/sim-6dof.md; NaN: the arm's
+  std::string arm = "merlin_mr6500";
+  Arr6 start_q_rad = nan6();           ///< file: start_q_deg
+  Arr6 armature_kgm2 = nan6();         ///< reflected rotor inertia J_m G^2
+  Arr6 joint_damping_Nms = nan6();     ///< viscous friction B G^2
+  Arr6 joint_friction_Nm = nan6();     ///< Coulomb friction, MuJoCo frictionloss
 
-  // [tool] the L-shaped holder on the sensor, and the peg on its spring
-  Arr3 tool_xyz_m{-0.2, 0, -0.08};  ///< tool point (peg tip centre) in the flange frame
-  Arr3 tool_rpy_rad{0, 0, 3.14159265358979};  ///< tool orientation in the flange frame (file: rpy_deg); its X is the peg's axis
+  // [tool] the L-shaped holder on the sensor, and the peg on its spring; NaN: the arm's tool
+  Arr3 tool_xyz_m = nan3();            ///< tool point (peg tip centre) in the flange frame
+  Arr3 tool_rpy_rad = nan3();          ///< tool orientation in the flange frame (file: rpy_deg); its X is the peg's axis
   double holder_mass_kg = 0.5;
   double peg_mass_kg = 0.1;
   double peg_length_m = 0.1;
@@ -64,11 +79,11 @@ struct Scenario6 {
   ServoMode servo_mode = ServoMode::kCsp;
   double bandwidth_hz = 20;           ///< CSP position loop
   double damping_ratio = 1.0;
-  Arr6 velocity_limit_rad_s{1.5708, 1.5708, 1.5708, 3.1416, 3.1416, 3.1416};  ///< file: velocity_limit_deg_s
-  Arr6 torque_limit_Nm{150, 250, 150, 60, 60, 60};  ///< estimates (docs/sim-6dof.md)
+  Arr6 velocity_limit_rad_s = nan6();  ///< file: velocity_limit_deg_s; the arm's joint rate limits
+  Arr6 torque_limit_Nm = nan6();       ///< estimates (docs/sim-6dof.md)
   double following_error_rad = 0.05;  ///< file: following_error_deg
-  Arr6 kP_Nm_per_rad{20000, 40000, 10000, 1500, 1500, 1500};  ///< the firmware's PD (torque mode)
-  Arr6 kD_Nms_per_rad{400, 800, 200, 20, 20, 20};
+  Arr6 kP_Nm_per_rad = nan6();         ///< the firmware's PD (torque mode)
+  Arr6 kD_Nms_per_rad = nan6();
 
   // [ntrfc]
   Arr3 K_F_lin_m_per_Ns{};            ///< file: K_F_lin_in_per_lbf_s
@@ -118,6 +133,10 @@ struct Scenario6 {
   int overruns_in_row = 3;
 
   double dt_s() const { return 1.0 / control_rate_hz; }
+  /// The arm (always one of the registry's 6-dof arms once loaded).
+  const ArmDescription& arm_description() const;
+  /// The arm's own values in every field the file left at NaN.
+  void fill_from_arm();
 };
 
 struct Scenario6Load {
