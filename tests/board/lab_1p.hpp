@@ -2,6 +2,7 @@
 // Station1P on one in-process bus, each on its own filtered endpoints, as on vcan0, in lock-step.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ struct Lab1P {
   sim::Scenario1P scenario;
   Bus bus;
   Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
+  hal::ManualClock clock;  ///< the board's time: one control period a tick
   std::unique_ptr<board::Board1P> board;
   std::unique_ptr<sim::Station1P> station;
 
@@ -40,12 +42,13 @@ struct Lab1P {
     set(b_amps, board::amp_filters(cfg));
     set(b_ft, board::ft_filters(cfg));
     set(b_master, board::master_filters(cfg));
-    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master}, faults);
+    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master}, clock, faults);
     station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
   }
   void tick(bool overran = false) {
     board->tick(overran);
     station->poll();
+    clock.advance_ns(static_cast<std::uint64_t>(std::llround(cfg.period_s() * 1e9)));
   }
   /// Ticks until the board reaches `p` or a fault; the tick count, or -1 after max_ticks.
   int run_until(board::BoardPhase p, int max_ticks) {

@@ -227,8 +227,8 @@ void run_master(Input& in) {
   drives[1] = {n1, usable ? -cpr : 100000.0, static_cast<std::int32_t>(in.u32())};
   Cia402MasterConfig cfg;
   cfg.heartbeat_producer_ms = static_cast<std::uint16_t>(1 + in.u8());
-  cfg.heartbeat_timeout_ticks = static_cast<std::uint16_t>(cfg.heartbeat_producer_ms + 1 + in.u8());
-  cfg.response_timeout_ticks = static_cast<std::uint16_t>(2 + in.u8());
+  cfg.heartbeat_timeout_us = 1000u * static_cast<std::uint32_t>(cfg.heartbeat_producer_ms + 1 + in.u8());
+  cfg.response_timeout_us = 1000u * static_cast<std::uint32_t>(2 + in.u8());
 
   Bus bus;
   Bus::Endpoint master_ep, third;
@@ -236,7 +236,8 @@ void run_master(Input& in) {
   bus.attach(master_ep);
   bus.attach(third);
   CheckedEndpoint checked(master_ep, drives);
-  Master m(checked, drives, cfg);
+  ManualClock clock;  // 1 ms a tick
+  Master m(checked, drives, cfg, clock);
   checked.watch(&m);
   std::vector<std::unique_ptr<ntrfc::sim::Cia402DriveEmulator>> emu;
   for (int i = 0; i < kN; ++i) {
@@ -252,6 +253,7 @@ void run_master(Input& in) {
   auto tick = [&] {
     const MasterPhase before = m.phase();
     m.poll();
+    clock.advance_ns(1000000);
     for (auto& e : emu) e->poll();
     for (CanFrame g; third.receive(g);) {
     }

@@ -23,6 +23,7 @@ struct Rig {
   Bus::Endpoint master_ep;
   std::array<Bus::Endpoint, kN> drive_ep;
   std::vector<std::unique_ptr<Cia402DriveEmulator>> drives;
+  ManualClock clock;  ///< 1 ms a tick
   std::unique_ptr<Cia402Master<kN>> master;
 
   Rig() {
@@ -34,11 +35,12 @@ struct Rig {
       drives.back()->set_position_counts(1000 * (i + 1));  // wherever the arm was left
       cfg[static_cast<size_t>(i)] = {static_cast<std::uint8_t>(i + 1), 100000.0};
     }
-    master = std::make_unique<Cia402Master<kN>>(master_ep, cfg, Cia402MasterConfig{});
+    master = std::make_unique<Cia402Master<kN>>(master_ep, cfg, Cia402MasterConfig{}, clock);
   }
   void tick() {
     master->poll();
     for (auto& d : drives) d->poll();
+    clock.advance_ns(1000000);
   }
   int run_until(MasterPhase p, int max_ticks) {
     for (int k = 0; k < max_ticks; ++k) {
@@ -148,7 +150,8 @@ TEST(Cia402Master, PositionNearTheEncoderLimitsDoesNotOverflow) {
   bus.attach(master_ep);
   bus.attach(drive_ep);
   const std::array<Cia402DriveConfig, 1> cfg{{{1, 1000.0, 1000}}};
-  Cia402Master<1> m(master_ep, cfg, Cia402MasterConfig{});
+  ManualClock clock;
+  Cia402Master<1> m(master_ep, cfg, Cia402MasterConfig{}, clock);
   for (const std::int32_t p : {std::numeric_limits<std::int32_t>::min(), std::numeric_limits<std::int32_t>::max()}) {
     std::uint8_t d[6];
     cia301::put_le(d, 0x0027, 2);

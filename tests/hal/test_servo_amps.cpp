@@ -29,6 +29,7 @@ struct Rig {
   Bus::Endpoint master_ep;
   std::array<Bus::Endpoint, kN> drive_ep;
   std::vector<std::unique_ptr<Cia402DriveEmulator>> drives;
+  ManualClock clock;  ///< 1 ms a tick (the drives' poll)
   std::unique_ptr<Amps> amps;
 
   Rig() {
@@ -40,11 +41,12 @@ struct Rig {
       drives.back()->set_position_counts(zero(i) + static_cast<std::int32_t>(std::lround(0.1 * (i + 1) * cpr(i))));
       cfg[static_cast<size_t>(i)] = {static_cast<std::uint8_t>(i + 11), cpr(i), zero(i)};
     }
-    amps = std::make_unique<Amps>(master_ep, cfg, Cia402MasterConfig{});
+    amps = std::make_unique<Amps>(master_ep, cfg, Cia402MasterConfig{}, clock);
   }
   Cia402DriveEmulator& drive(int i) { return *drives[static_cast<size_t>(i)]; }
   void drives_poll() {
     for (auto& d : drives) d->poll();
+    clock.advance_ns(1000000);
   }
   /// Outside the loop: service() then the drives.
   int service_until(ServoPhase p, int max_ticks) {

@@ -27,11 +27,13 @@ int main(int argc, char** argv) {
   bus.attach(drive_ep);
   bus.set_tap([](void* ctx, const CanFrame& f) { static_cast<PcapWriter*>(ctx)->write(f); }, &w);
   ntrfc::sim::Cia402DriveEmulator drive(drive_ep, 2);
-  Cia402Master<1> master(master_ep, {{{2, 1000.0}}}, Cia402MasterConfig{});
+  ManualClock clock;
+  Cia402Master<1> master(master_ep, {{{2, 1000.0}}}, Cia402MasterConfig{}, clock);
   master.start();
   bool enabled = false;
   for (int k = 0; k < 200 && !enabled; ++k) {
     bus.set_time_ns(1'000'000'000ull + 1'000'000ull * static_cast<unsigned>(k));
+    clock.set_ns(1'000'000ull * static_cast<unsigned>(k));
     master.poll();
     drive.poll();
     if (master.phase() == MasterPhase::kConfigured) master.enable();

@@ -20,8 +20,8 @@ hal::Cia402MasterConfig master_config_of(const BoardConfig& c) {
   hal::Cia402MasterConfig m;
   m.period_ms = static_cast<std::uint8_t>(std::lround(1000.0 / c.control_rate_hz));
   m.heartbeat_producer_ms = static_cast<std::uint16_t>(c.heartbeat_producer_ms);
-  m.heartbeat_timeout_ticks = static_cast<std::uint16_t>(c.ticks(c.heartbeat_timeout_ms));
-  m.response_timeout_ticks = static_cast<std::uint16_t>(c.ticks(c.response_timeout_ms));
+  m.heartbeat_timeout_us = static_cast<std::uint32_t>(c.heartbeat_timeout_ms) * 1000u;
+  m.response_timeout_us = static_cast<std::uint32_t>(c.response_timeout_ms) * 1000u;
   return m;
 }
 
@@ -102,9 +102,9 @@ DeviceFilters master_filters(const BoardConfig& c) {
   return d;
 }
 
-Board1P::Board1P(const BoardConfig& config, Buses buses, const hal::FaultSwitches* faults)
+Board1P::Board1P(const BoardConfig& config, Buses buses, const hal::Clock& clock, const hal::FaultSwitches* faults)
     : config_(config),
-      amps_(buses.amps, drives_of(config), master_config_of(config), config.velocity_window),
+      amps_(buses.amps, drives_of(config), master_config_of(config), clock, config.velocity_window),
       ft6_(buses.ft, config.ft_base_id, calibration_of(config), static_cast<std::uint16_t>(config.ft_stale_ticks),
            config.ft_calibration_from_bus ? static_cast<std::uint16_t>(config.ticks(config.response_timeout_ms)) : 0),
       ft_(ft6_, config.ft_axis),

@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  board::Board1P b(cfg, {amps_dev, ft_dev, master_dev});
+  board::Board1P b(cfg, {amps_dev, ft_dev, master_dev}, g_clock);
   std::fprintf(stderr, "ntrfc-board: %s on %s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.can_interface.c_str(),
                cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
 

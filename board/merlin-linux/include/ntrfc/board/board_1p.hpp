@@ -52,9 +52,10 @@ class Board1P {
     hal::CanBus& master;
   };
 
-  /// `config` must have loaded (load_board_config) with model "1p". `faults`: wrap every device
-  /// in its fault decorator (tests), or nullptr.
-  Board1P(const BoardConfig& config, Buses buses, const hal::FaultSwitches* faults = nullptr);
+  /// `config` must have loaded (load_board_config) with model "1p"; `clock`: the board's monotonic
+  /// time (the CANopen master's timeouts). `faults`: wrap every device in its fault decorator
+  /// (tests), or nullptr.
+  Board1P(const BoardConfig& config, Buses buses, const hal::Clock& clock, const hal::FaultSwitches* faults = nullptr);
 
   /// One control period; `overran`: the last one missed its deadline.
   void tick(bool overran = false);

@@ -27,8 +27,8 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
 
   /// velocity_window: samples between the two positions of the velocity estimate (1..16).
   Cia402ServoAmps(CanBus& bus, const std::array<Cia402DriveConfig, N>& drives, const Cia402MasterConfig& cfg,
-                  int velocity_window = 8)
-      : master_(bus, drives, cfg),
+                  const Clock& clock, int velocity_window = 8)
+      : master_(bus, drives, cfg, clock),
         period_s_(static_cast<double>(cfg.period_ms) * 1e-3),
         window_(velocity_window < 1 ? 1 : velocity_window > kMaxVelocityWindow ? kMaxVelocityWindow : velocity_window) {}
 
