@@ -8,10 +8,13 @@ project(ntrfc VERSION 0.1.0 LANGUAGES CXX)
 # and build the firmware core, the tick and the Cortex-M images (board/cortex-m).
 option(NTRFC_BUILD_HOST "Build host-sim, tests and benchmarks" ON)
 option(NTRFC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The tests (GoogleTest suites, command-line tests, the cross builds run under qemu). Off in the
+# preset `sim`, which builds only what the simulations need (tools/ntrfc sim on a fresh machine).
+option(NTRFC_TESTS "Build the tests" ON)
 include(CMakeDependentOption)
 cmake_dependent_option(NTRFC_HOST_TOOLS
   "Tests and benchmarks that need the build machine's libraries and programs (Orocos KDL, Google Benchmark, valgrind, tshark, the qemu VM kit) and the cross builds run under qemu"
-  ON "NTRFC_BUILD_HOST;NOT CMAKE_CROSSCOMPILING" OFF)
+  ON "NTRFC_BUILD_HOST;NTRFC_TESTS;NOT CMAKE_CROSSCOMPILING" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -68,8 +71,10 @@ add_subdirectory(board)
 if(NTRFC_BUILD_HOST)
   find_package(Threads REQUIRED)
   add_subdirectory(host-sim)
-  include(NtrfcGTest)
-  add_subdirectory(tests)
+  if(NTRFC_TESTS)
+    include(NtrfcGTest)
+    add_subdirectory(tests)
+  endif()
   # Benchmarks measure the optimised build: not built under the sanitizers (no test uses them).
   if(NTRFC_HOST_TOOLS AND NOT NTRFC_SANITIZE)
     find_package(benchmark REQUIRED)

@@ -6,13 +6,18 @@ add_library(ntrfc_sim STATIC
   src/scenario_1p.cpp
   src/run_1p.cpp
   src/tune_1p.cpp
-  src/report_io.cpp
-  src/station_1p.cpp)
+  src/report_io.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp)
 target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::config Eigen3::Eigen
                       PRIVATE Threads::Threads)
 target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
+
+# The 1P laboratory behind CAN (the station: drive, F/T sensor, operator's station), for ntrfc-sim
+# and the board's tests.
+add_library(ntrfc_station STATIC src/station_1p.cpp)
+target_link_libraries(ntrfc_station PUBLIC ntrfc_sim)
+target_compile_options(ntrfc_station PRIVATE -Wall -Wextra -Wshadow)
 
 # The desktop's programs; a cross build (the aarch64 board) needs only the library, for its tests.
 if(NOT CMAKE_CROSSCOMPILING)
@@ -22,7 +27,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 
   # The 1P laboratory on a CAN interface, for ntrfc-board (Linux: SocketCAN).
   add_executable(ntrfc-sim src/main_sim.cpp)
-  target_link_libraries(ntrfc-sim PRIVATE ntrfc_sim ntrfc::socketcan)
+  target_link_libraries(ntrfc-sim PRIVATE ntrfc_station ntrfc::socketcan)
   target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
 endif()
 

@@ -57,7 +57,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     host-sim/test_fixed_budget_1p.cpp)
 
   # Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
-  ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_sim SOURCES board/test_fault_injection_1p.cpp)
+  ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_fault_injection_1p.cpp)
 
   # The control step allocates nothing after initialisation: counted through malloc hooks, which
   # the sanitizers' own allocators would hide, so only in the plain build.
@@ -75,7 +75,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
-ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_sim SOURCES board/test_board_1p.cpp board/test_bus_log.cpp)
+ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_board_1p.cpp board/test_bus_log.cpp)
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
 # the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest
@@ -123,7 +123,7 @@ endif()
 
 # The 6-dof laboratory on MuJoCo (issue 4): desktop builds only.
 if(NOT CMAKE_CROSSCOMPILING)
-  ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 ntrfc::board_linux SOURCES host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
+  ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 ntrfc_station ntrfc::board_linux SOURCES host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
   # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection_6dof LIBS ntrfc_sim6 SOURCES host-sim/test_fault_injection_6dof.cpp)
   # Every field of every config and scenario file refuses bad values in one line (issue 7).
