@@ -4,10 +4,13 @@ add_library(ntrfc::hal ALIAS ntrfc_hal)
 target_include_directories(ntrfc_hal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ntrfc_hal INTERFACE ntrfc::firmware)
 
-# The board runtime, the drivers and the in-process CAN bus compiled under the firmware's flags, as a board builds them.
-add_library(ntrfc_hal_check STATIC src/runtime_check.cpp)
-target_link_libraries(ntrfc_hal_check PRIVATE ntrfc_hal)
-target_compile_options(ntrfc_hal_check PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+# The board runtime, the drivers and the in-process CAN bus compiled under the firmware's flags, as a board builds them
+# (a compile check: the plain build makes it; the sanitizer build would only repeat it).
+if(NOT NTRFC_SANITIZE)
+  add_library(ntrfc_hal_check STATIC src/runtime_check.cpp)
+  target_link_libraries(ntrfc_hal_check PRIVATE ntrfc_hal)
+  target_compile_options(ntrfc_hal_check PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+endif()
 
 # Bus logs (candump, pcap): host and Linux-board code, on the C++ library's files (not on
 # bare metal).
@@ -22,12 +25,12 @@ endif()
 # overridden, validated and documented from their declarations. Shared by the Linux board and
 # host-sim (whose station answers on the bus the board's config describes).
 if(NOT NTRFC_BARE_METAL)
-  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp)
+  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp src/config/cli.cpp)
   add_library(ntrfc::config ALIAS ntrfc_config)
   target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   find_package(CLI11 REQUIRED)           # Debian's libcli11-dev: the host programs' command lines
   find_package(nlohmann_json 3 REQUIRED)  # Debian's nlohmann-json3-dev: every JSON output
-  target_link_libraries(ntrfc_config PUBLIC ntrfc::firmware CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE tomlplusplus::tomlplusplus)
+  target_link_libraries(ntrfc_config PUBLIC ntrfc::firmware nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus)
   target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
 endif()
 

@@ -84,7 +84,7 @@ if(NTRFC_HOST_TOOLS)
   # The command line: bad input gets one line, exit status 2 and no output file.
   add_test(NAME cli_bad_input
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input.sh $<TARGET_FILE:ntrfc-1p>
-                   ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
+                   ${PROJECT_SOURCE_DIR}/host-sim/scenarios $<$<BOOL:${NTRFC_SANITIZE}>:sanitized>)
   add_test(NAME cli_bad_input_6dof
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input_6dof.sh $<TARGET_FILE:ntrfc-6dof>
                    ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
@@ -105,12 +105,13 @@ if(NTRFC_HOST_TOOLS)
     add_test(NAME socketcan_vm
              COMMAND ${PROJECT_SOURCE_DIR}/tools/vm/run --timeout 150 --file $<TARGET_FILE:socketcan_vm_probe>
                      -- socketcan_vm_probe vcan0 vcan1)
-    set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180)
+    # RUN_SERIAL: ctest runs with -j2 (the presets); a VM beside other tests on two cores starves.
+    set_tests_properties(socketcan_vm PROPERTIES TIMEOUT 180 RUN_SERIAL ON)
     # ntrfc-board against ntrfc-sim on vcan0 in the same VM kit: bring-up to shutdown, steady force.
     add_test(NAME board_vm
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm.sh ${PROJECT_SOURCE_DIR}
                      $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>)
-    set_tests_properties(board_vm PROPERTIES TIMEOUT 200)
+    set_tests_properties(board_vm PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
   endif()
 
   # ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.

@@ -323,38 +323,38 @@ int bad_input(const std::string& why) {
 
 int main(int argc, char** argv) {
   Args a;
-  CLI::App app{"ntrfc-1p: the paper's 1-dof 1P device under NTRFC, on the host", "ntrfc-1p"};
-  app.require_subcommand(0, 1);
+  ntrfc::config::CommandLine cli("ntrfc-1p", "ntrfc-1p: the paper's 1-dof 1P device under NTRFC, on the host");
+  cli.at_most_one_subcommand();
   bool help_config = false;
-  app.add_flag("--help-config", help_config, "every field of a 1P scenario: type, unit, range, default, doc");
-  CLI::App* run = app.add_subcommand("run", "one scenario: a summary, --json, --csv FILE (a row per tick)");
-  CLI::App* tune = app.add_subcommand("tune", "sweep k_F and minimise Eq. 10");
-  CLI::App* paper = app.add_subcommand("paper", "the paper's Sec. 3: every run and sweep, a table, CSVs");
-  for (CLI::App* sub : {run, tune}) {
-    sub->add_option("scenario", a.scenario, "the scenario file (TOML)")->required();
-    sub->add_option("--csv", a.csv, "write the trace (run) or the sweep (tune) here");
-    sub->add_flag("--json", a.json, "print one JSON object");
+  cli.program().flag("--help-config", help_config, "every field of a 1P scenario: type, unit, range, default, doc");
+  auto& run = cli.subcommand("run", "one scenario: a summary, --json, --csv FILE (a row per tick)");
+  auto& tune = cli.subcommand("tune", "sweep k_F and minimise Eq. 10");
+  auto& paper = cli.subcommand("paper", "the paper's Sec. 3: every run and sweep, a table, CSVs");
+  for (auto* sub : {&run, &tune}) {
+    sub->option("scenario", a.scenario, "the scenario file (TOML)").required();
+    sub->option("--csv", a.csv, "write the trace (run) or the sweep (tune) here");
+    sub->flag("--json", a.json, "print one JSON object");
     sub->allow_extras();
     sub->footer("Any scenario field: --section.field=value (ntrfc-1p --help-config lists them).");
   }
-  tune->add_option("--kF-from", a.tune.kF_from, "sweep start (most negative)");
-  tune->add_option("--kF-to", a.tune.kF_to, "sweep end (closest to 0)");
-  tune->add_option("--count", a.tune.count, "grid points");
-  tune->add_option("--refine", a.tune.refine, "extra points around the best");
-  tune->add_option("--weights", a.weights, "TS,PO,PW weights of Eq. 10");
-  tune->add_option("--duration", a.tune.duration_s, "run length (s); 0 keeps the scenario's");
-  tune->add_option("--threads", a.tune.threads, "threads");
-  paper->add_option("--scenarios", a.scenarios_dir, "the folder of 1p_paper.toml and 1p_stiff.toml")->required();
-  paper->add_option("--out", a.out_dir, "where the CSVs go")->required();
-  paper->add_flag("--json", a.json, "print one JSON object");
-  paper->allow_extras();
-  const int rc = ntrfc::config::parse_command_line(app, argc, argv);
+  tune.option("--kF-from", a.tune.kF_from, "sweep start (most negative)")
+      .option("--kF-to", a.tune.kF_to, "sweep end (closest to 0)")
+      .option("--count", a.tune.count, "grid points")
+      .option("--refine", a.tune.refine, "extra points around the best")
+      .option("--weights", a.weights, "TS,PO,PW weights of Eq. 10")
+      .option("--duration", a.tune.duration_s, "run length (s); 0 keeps the scenario's")
+      .option("--threads", a.tune.threads, "threads");
+  paper.option("--scenarios", a.scenarios_dir, "the folder of 1p_paper.toml and 1p_stiff.toml").required()
+      .option("--out", a.out_dir, "where the CSVs go").required()
+      .flag("--json", a.json, "print one JSON object")
+      .allow_extras();
+  const int rc = cli.parse(argc, argv);
   if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
   if (help_config) {
     std::printf("%s", scenario_1p_schema().help().c_str());
     return 0;
   }
-  CLI::App* sub = run->parsed() ? run : tune->parsed() ? tune : paper->parsed() ? paper : nullptr;
+  auto* sub = run.parsed() ? &run : tune.parsed() ? &tune : paper.parsed() ? &paper : nullptr;
   if (!sub) return bad_input("a command is needed: run, tune or paper");
   const std::string why = ntrfc::config::take_overrides(sub->remaining(), a.overrides);
   if (!why.empty()) return bad_input(why);
@@ -366,7 +366,7 @@ int main(int argc, char** argv) {
   if (a.tune.threads < 1 || a.tune.threads > 64) return bad_input("--threads: must be 1..64");
   if (a.tune.refine < 0) return bad_input("--refine: must be >= 0");
   if (!std::isfinite(a.tune.duration_s) || a.tune.duration_s < 0) return bad_input("--duration: must be a number of seconds >= 0");
-  if (sub == run) return cmd_run(a);
-  if (sub == tune) return cmd_tune(a);
+  if (sub == &run) return cmd_run(a);
+  if (sub == &tune) return cmd_tune(a);
   return cmd_paper(a);
 }

@@ -217,24 +217,24 @@ int bad_input(const std::string& why) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL", "ntrfc-6dof"};
-  app.require_subcommand(0, 1);
+  ntrfc::config::CommandLine cli("ntrfc-6dof", "ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL");
+  cli.at_most_one_subcommand();
   bool help_config = false, json_out = false;
   std::string scenario, csv, mjcf, dir, out, arm;
-  app.add_flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
-  CLI::App* run = app.add_subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
-  run->add_option("scenario", scenario, "the scenario file (TOML)")->required();
-  run->add_flag("--json", json_out, "print one JSON object");
-  run->add_option("--csv", csv, "write a row per control tick here (the columns of tools/plot_6dof.py)");
-  run->add_option("--mjcf", mjcf, "write the generated MuJoCo model here");
-  run->add_option("--arm", arm, "the arm (arm.model): merlin_mr6500, puma560");
-  run->allow_extras();
-  run->footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
-  CLI::App* paper_cmd = app.add_subcommand("paper", "the paper's section 4: every run, a table, CSVs");
-  paper_cmd->add_option("--scenarios", dir, "the folder of the 6dof_*.toml scenarios")->required();
-  paper_cmd->add_option("--out", out, "where the CSVs go")->required();
-  paper_cmd->add_option("--arm", arm, "run every scenario on this arm (arm.model)");
-  const int rc = ntrfc::config::parse_command_line(app, argc, argv);
+  cli.program().flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
+  auto& run = cli.subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
+  run.option("scenario", scenario, "the scenario file (TOML)").required()
+      .flag("--json", json_out, "print one JSON object")
+      .option("--csv", csv, "write a row per control tick here (the columns of tools/plot_6dof.py)")
+      .option("--mjcf", mjcf, "write the generated MuJoCo model here")
+      .option("--arm", arm, "the arm (arm.model): merlin_mr6500, puma560")
+      .allow_extras()
+      .footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
+  auto& paper_cmd = cli.subcommand("paper", "the paper's section 4: every run, a table, CSVs");
+  paper_cmd.option("--scenarios", dir, "the folder of the 6dof_*.toml scenarios").required()
+      .option("--out", out, "where the CSVs go").required()
+      .option("--arm", arm, "run every scenario on this arm (arm.model)");
+  const int rc = cli.parse(argc, argv);
   if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
   if (help_config) {
     std::printf("%s", scenario_6dof_schema().help().c_str());
@@ -242,9 +242,9 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> overrides;
   if (!arm.empty()) overrides.push_back("arm.model=\"" + arm + "\"");
-  if (paper_cmd->parsed()) return paper(dir, out, overrides);
-  if (!run->parsed()) return bad_input("a command is needed: run or paper");
-  const std::string why = ntrfc::config::take_overrides(run->remaining(), overrides);
+  if (paper_cmd.parsed()) return paper(dir, out, overrides);
+  if (!run.parsed()) return bad_input("a command is needed: run or paper");
+  const std::string why = ntrfc::config::take_overrides(run.remaining(), overrides);
   if (!why.empty()) return bad_input(why);
   const Scenario6Load load = load_scenario_6dof(scenario, overrides);
   if (!load.ok) {

@@ -33,14 +33,15 @@ int main(int argc, char** argv) {
   std::string board_path, scenario_path, iface;
   double idle_timeout_s = 10;
   bool json_out = false, help_config = false;
-  CLI::App app{"ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against", "ntrfc-sim"};
-  app.add_option("--board", board_path, "the board's config (TOML): its bus layout and scaling");
-  app.add_option("--scenario", scenario_path, "the 1P scenario (TOML): the physics and the operator");
-  app.add_option("--can", iface, "the interface (default: the board config's can.interface)");
-  app.add_option("--idle-timeout", idle_timeout_s, "exit 1 after this long without a frame (s)");
-  app.add_flag("--json", json_out, "print one JSON object at the end");
-  app.add_flag("--help-config", help_config, "every field of the board config and of the 1P scenario");
-  const int rc0 = config::parse_command_line(app, argc, argv);
+  config::CommandLine cli("ntrfc-sim", "ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against");
+  cli.program()
+      .option("--board", board_path, "the board's config (TOML): its bus layout and scaling")
+      .option("--scenario", scenario_path, "the 1P scenario (TOML): the physics and the operator")
+      .option("--can", iface, "the interface (default: the board config's can.interface)")
+      .option("--idle-timeout", idle_timeout_s, "exit 1 after this long without a frame (s)")
+      .flag("--json", json_out, "print one JSON object at the end")
+      .flag("--help-config", help_config, "every field of the board config and of the 1P scenario");
+  const int rc0 = cli.parse(argc, argv);
   if (rc0 >= 0) return rc0;
   if (help_config) {
     std::printf("%s\n%s", config::board_config_schema().help().c_str(), sim::scenario_1p_schema().help().c_str());

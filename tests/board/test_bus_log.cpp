@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/temp_path.hpp"
+
 #include "ntrfc/board/bus_logger.hpp"
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
@@ -59,7 +61,7 @@ TEST(BusLog, EveryFrameSentAndReceivedReachesTheFileFromTheWriterThread) {
   hal::ManualClock clock;
   clock.set_ns(1797429554925667000ULL);
   hal::LoggingCanBus logged(board_ep, log, clock);
-  const std::string path = ::testing::TempDir() + "ntrfc_bus_log.candump";
+  const std::string path = ntrfc::test::temp_path("ntrfc_bus_log.candump");
   board::BusLogger writer(log);
   ASSERT_EQ(writer.open("", path, "can0"), "");
   writer.start();

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/temp_path.hpp"
+
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 
@@ -129,7 +131,7 @@ TEST(Candump, BadLinesSayWhy) {
 }
 
 TEST(Candump, FileErrorsNameTheLine) {
-  const std::string path = ::testing::TempDir() + "bus.log";
+  const std::string path = ntrfc::test::temp_path("bus.log");
   std::ofstream(path) << "(0000000001.000000) can0 080#\n\n(0000000001.001000) can0 zzz#00\n";
   std::vector<CanFrame> frames;
   std::string err;
@@ -138,7 +140,7 @@ TEST(Candump, FileErrorsNameTheLine) {
 }
 
 TEST(Pcap, GoldenBytesAndRoundTrip) {
-  const std::string path = ::testing::TempDir() + "bus.pcap";
+  const std::string path = ntrfc::test::temp_path("bus.pcap");
   CanFrame a = frame(0x601, {0x2F, 0x60, 0x60, 0x00, 0x08, 0, 0, 0});
   a.timestamp_ns = 1'000'000'250'000ull;  // 1000.000250 s
   CanFrame b = frame(0x1ABCDE | CanFrame::kExtendedFlag, {0x11});
@@ -180,7 +182,7 @@ TEST(Pcap, GoldenBytesAndRoundTrip) {
 }
 
 TEST(Pcap, RefusesOtherFiles) {
-  const std::string path = ::testing::TempDir() + "not.pcap";
+  const std::string path = ntrfc::test::temp_path("not.pcap");
   std::ofstream(path) << "this is not a capture at all";
   std::vector<CanFrame> frames;
   std::string err;

@@ -3,6 +3,9 @@
 set -u
 bin=$1
 scenarios=$2
+# "sanitized": the sanitizer build leaves out the paper command's JSON check (its sweeps take a
+# minute under ASan; the same writer is checked by run and tune, and the whole by the plain build).
+sanitized=${3:-}
 . "$(dirname "${BASH_SOURCE[0]}")/../support/expect_refusal.sh"
 
 expect_refusal "positive k_F" "fma.k_F = 0.01: unstable in contact: Routh-Hurwitz needs a0 = -kP k_E k_F > 0" \
@@ -45,7 +48,9 @@ if "$bin" tune "$odd/s.toml" --count=4 --refine=0 --duration=3 --json >"$work/js
 else
   echo "FAIL tune --json: not one JSON object"; head -c 300 "$work/json"; fail=$((fail + 1))
 fi
-if "$bin" paper --scenarios "$scenarios" --out "$work/paper" --json >"$work/json" && json_ok "$work/json"; then
+if [[ $sanitized == sanitized ]]; then
+  echo "paper --json: checked in the plain build"
+elif "$bin" paper --scenarios "$scenarios" --out "$work/paper" --json >"$work/json" && json_ok "$work/json"; then
   passed=$((passed + 1))
 else
   echo "FAIL paper --json: not one JSON object"; head -c 300 "$work/json"; fail=$((fail + 1))

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/temp_path.hpp"
+
 namespace {
 
 using ntrfc::sim::load_scenario_1p;
@@ -23,7 +25,7 @@ std::string read(const std::string& path) {
 // The paper scenario with one line replaced (by regex on the line), written to a temp file.
 std::string mutated(const std::string& line_regex, const std::string& replacement) {
   const std::string text = std::regex_replace(read(kPaper), std::regex(line_regex), replacement);
-  const std::string path = ::testing::TempDir() + "mutated_scenario.toml";
+  const std::string path = ntrfc::test::temp_path("mutated_scenario.toml");
   std::ofstream(path) << text;
   return path;
 }

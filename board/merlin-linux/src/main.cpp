@@ -68,20 +68,21 @@ int main(int argc, char** argv) {
   using json = nlohmann::ordered_json;
   std::string config_path;
   bool json_out = false, help_config = false;
-  CLI::App app{"ntrfc-board: the NTRFC controller on an embedded Linux board with SocketCAN", "ntrfc-board"};
-  app.add_option("config", config_path, "the board config (TOML)");
-  app.add_flag("--json", json_out, "print one JSON object at the end");
-  app.add_flag("--help-config", help_config, "every field of the board config: type, unit, range, default, doc");
-  app.allow_extras();
-  app.footer("Any config field: --section.field=value, --joint[i].field=value (--help-config lists them).");
-  const int rc0 = config::parse_command_line(app, argc, argv);
+  config::CommandLine cli("ntrfc-board", "ntrfc-board: the NTRFC controller on an embedded Linux board with SocketCAN");
+  auto& program = cli.program();
+  program.option("config", config_path, "the board config (TOML)")
+      .flag("--json", json_out, "print one JSON object at the end")
+      .flag("--help-config", help_config, "every field of the board config: type, unit, range, default, doc")
+      .allow_extras()
+      .footer("Any config field: --section.field=value, --joint[i].field=value (--help-config lists them).");
+  const int rc0 = cli.parse(argc, argv);
   if (rc0 >= 0) return rc0;
   if (help_config) {
     std::printf("%s", config::board_config_schema().help().c_str());
     return 0;
   }
   std::vector<std::string> overrides;
-  std::string why = config::take_overrides(app.remaining(), overrides);
+  std::string why = config::take_overrides(program.remaining(), overrides);
   if (why.empty() && config_path.empty()) why = "a board config is needed";
   if (!why.empty()) {
     std::fprintf(stderr, "ntrfc-board: %s (ntrfc-board --help for usage)\n", why.c_str());
