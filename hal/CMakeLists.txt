@@ -25,13 +25,23 @@ endif()
 # overridden, validated and documented from their declarations. Shared by the Linux board and
 # host-sim (whose station answers on the bus the board's config describes).
 if(NOT NTRFC_BARE_METAL)
-  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp src/config/cli.cpp)
+  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp src/config/bus_load.cpp src/config/cli.cpp)
   add_library(ntrfc::config ALIAS ntrfc_config)
   target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   find_package(CLI11 REQUIRED)           # Debian's libcli11-dev: the host programs' command lines
   find_package(nlohmann_json 3 REQUIRED)  # Debian's nlohmann-json3-dev: every JSON output
   target_link_libraries(ntrfc_config PUBLIC ntrfc::firmware nlohmann_json::nlohmann_json PRIVATE CLI11::CLI11 tomlplusplus::tomlplusplus)
   target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
+endif()
+
+# The composition every CAN board runs (CanBoard: the amplifiers, the sensor and the master link on
+# their buses, the controller and the one runtime), platform-independent: the Linux board runs it on
+# SocketCAN, host-sim's laboratories in-process on the virtual bus.
+if(NOT NTRFC_BARE_METAL)
+  add_library(ntrfc_can_board STATIC src/can_board.cpp)
+  add_library(ntrfc::can_board ALIAS ntrfc_can_board)
+  target_link_libraries(ntrfc_can_board PUBLIC ntrfc_hal ntrfc::config)
+  target_compile_options(ntrfc_can_board PRIVATE -Wall -Wextra -Wshadow)
 endif()
 
 # The Linux SocketCAN transport (Linux board and host).

@@ -1,10 +1,10 @@
-# The Linux controller board: the 1P composition and the bus logger (platform-independent, tested
-# in-process), and ntrfc-board (SocketCAN, SCHED_FIFO, mlockall, clock_nanosleep).
-add_library(ntrfc_board_linux STATIC src/board_1p.cpp src/bus_logger.cpp)
+# The Linux controller board: the bus logger (a writer thread), and ntrfc-board (SocketCAN,
+# SCHED_FIFO, mlockall, clock_nanosleep) running the CAN board composition (hal: ntrfc::can_board).
+add_library(ntrfc_board_linux STATIC src/bus_logger.cpp)
 add_library(ntrfc::board_linux ALIAS ntrfc_board_linux)
 target_include_directories(ntrfc_board_linux PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::hal ntrfc::config ntrfc::can_log Threads::Threads)
+target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::can_board ntrfc::can_log Threads::Threads)
 target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
 
 add_executable(ntrfc-board src/main.cpp)

@@ -9,8 +9,9 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "ntrfc/config/schema.hpp"
 #include "ntrfc/arms.hpp"
+#include "ntrfc/config/controller_setup.hpp"
+#include "ntrfc/config/schema.hpp"
 
 namespace ntrfc::sim {
 namespace {
@@ -102,22 +103,63 @@ void environment(std::ostringstream& x, const Scenario6& s) {
 
 }  // namespace
 
-template <class S>
-SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s) {
-  SerialChainConfig<S, 6> c;
-  c.chain = s.arm_description().chain_as<S, 6>();
-  const Transform<double> T_F_T = tool_in_flange(s);
-  c.T_F_T.R = T_F_T.R.cast<S>();
-  c.T_F_T.p = T_F_T.p.cast<S>();
-  c.mrf = MrfAttachment::kTool;
+config::BoardConfig board_config_of(const Scenario6& s) {
+  config::BoardConfig c;
+  c.source = s.source;
+  const ArmDescription& arm = s.arm_description();
+  for (std::size_t i = 0; i < arms().size(); ++i)
+    if (&arms()[i] == &arm) c.model = static_cast<int>(i);
+  c.control_rate_hz = s.control_rate_hz;
+  c.duration_s = s.duration_s;
+  c.buses.push_back({"lab", "lab", 1e6, 0});
+  c.joints.resize(6);
+  for (std::size_t i = 0; i < 6; ++i) {
+    config::JointConfig& j = c.joints[i];
+    j.name = "J" + std::to_string(i + 1);
+    j.node = static_cast<std::uint8_t>(i + 1);
+    j.max_rate = s.velocity_limit_rad_s[i];  // the scenario's; the range and the scaling are the arm's
+  }
+  c.tool_xyz_m = s.tool_xyz_m;
+  c.tool_rpy_rad = s.tool_rpy_rad;
+  c.fill_from_arm();
+  c.k_F.assign(6, 0.0);
+  c.deadband.assign(6, 0.0);
+  c.rate_scale.assign(6, 1.0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    c.k_F[i] = s.K_F_lin_m_per_Ns[i];
+    c.k_F[3 + i] = s.K_F_ang_rad_per_Nms[i];
+    c.deadband[i] = s.deadband_N;
+    c.deadband[3 + i] = s.deadband_Nm;
+  }
+  c.lpf_cutoff_hz = s.lowpass_hz;
+  c.sigma_threshold = s.sigma_threshold;
+  c.lambda_max = s.lambda_max;
+  c.kP.assign(s.kP_Nm_per_rad.begin(), s.kP_Nm_per_rad.end());
+  c.kD.assign(s.kD_Nms_per_rad.begin(), s.kD_Nms_per_rad.end());
   if (s.payload_compensation) {
     const double m = s.holder_mass_kg + s.peg_mass_kg;
-    c.payload_mass_kg = static_cast<S>(m);
-    c.payload_com_S = ((s.holder_mass_kg * holder_com_S(s) + s.peg_mass_kg * peg_com_S(s)) / m).cast<S>();
+    const Vec3<double> com = (s.holder_mass_kg * holder_com_S(s) + s.peg_mass_kg * peg_com_S(s)) / m;
+    c.payload_mass_kg = m;
+    c.payload_com_S_m = {com.x(), com.y(), com.z()};
   }
-  c.resolved_rate.sigma_threshold = static_cast<S>(s.sigma_threshold);
-  c.resolved_rate.lambda_max = static_cast<S>(s.lambda_max);
+  c.contact_force_max = s.contact_force_max_N;
+  c.contact_moment_max = s.contact_moment_max_Nm;
+  c.master_timeout_ms = static_cast<int>(std::lround(s.master_timeout_ms));
+  c.hold_ramp_ms = static_cast<int>(std::lround(s.hold_ramp_ms));
+  c.ft_stale_ticks = s.ft_stale_ticks;
+  c.ft_frozen_ms = static_cast<int>(std::lround(s.ft_frozen_ms));
+  c.ft_range = s.ft_range_N;
+  c.ft_range_torque = s.ft_range_Nm;
+  c.following_error_max = s.sup_following_error_deg * 3.14159265358979323846 / 180.0;
+  c.overruns_in_row = s.overruns_in_row;
+  c.xddot_max = 0;       // the lab's operator ramps by itself; no limit
+  c.thetaddot_max = 0;
   return c;
+}
+
+template <class S>
+SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s) {
+  return config::arm_kinematics<S, 6>(board_config_of(s));
 }
 template SerialChainConfig<double, 6> lab_kinematics<double>(const Scenario6&);
 template SerialChainConfig<float, 6> lab_kinematics<float>(const Scenario6&);

@@ -2,8 +2,9 @@
 //
 //   ntrfc-sim --board BOARD.toml --scenario SCENARIO.toml [--can IFACE] [--idle-timeout S] [--json]
 //
-// The amplifier, the F/T sensor and the operator's station (Station1P) answer on IFACE (default:
-// the board config's can.interface), each on its own filtered socket. The plant advances one
+// The amplifier, the F/T sensor and the operator's station (Station1P) answer on the interfaces of
+// the buses the board config puts them on (--can IFACE: all of them on IFACE), each on its own
+// filtered socket. The plant advances one
 // control period per SYNC. Exits 0 once the board has shut the drive down (NMT stop), 1 if no
 // frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
 #include <poll.h>
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   cli.program()
       .option("--board", board_path, "the board's config (TOML): its bus layout and scaling")
       .option("--scenario", scenario_path, "the 1P scenario (TOML): the physics and the operator")
-      .option("--can", iface, "the interface (default: the board config's can.interface)")
+      .option("--can", iface, "one interface for every bus (default: each [[bus]]'s interface)")
       .option("--idle-timeout", idle_timeout_s, "exit 1 after this long without a frame (s)")
       .flag("--json", json_out, "print one JSON object at the end")
       .flag("--help-config", help_config, "every field of the board config and of the 1P scenario");
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const config::BoardConfig& cfg = bl.config;
-  if (iface.empty()) iface = cfg.can_interface;
+  auto iface_of = [&](int bus) { return iface.empty() ? cfg.buses[static_cast<std::size_t>(bus)].interface : iface; };
 
   hal::SocketCanBus drive_bus, ft_bus, master_bus;
   hal::SocketCanBus* buses[] = {&drive_bus, &ft_bus, &master_bus};
@@ -76,8 +77,9 @@ int main(int argc, char** argv) {
                                     {hal::cia301::kRpdo1Base + node, kStd}, {hal::cia301::kSdoRxBase + node, kStd}};
   const hal::CanFilter ft_f[] = {{static_cast<std::uint32_t>(cfg.ft_base_id) << 4, kStd & ~0xFu}};
   const hal::CanFilter master_f[] = {{cfg.master_base_id + 2, kStd}};
-  for (auto* b : buses) {
-    const std::string err = b->open(iface, 1 << 20);
+  const int bus_of[] = {cfg.joint_bus(0), cfg.ft_bus_index(), cfg.master_bus_index()};
+  for (int i = 0; i < 3; ++i) {
+    const std::string err = buses[i]->open(iface_of(bus_of[i]), 1 << 20);
     if (!err.empty()) {
       std::fprintf(stderr, "ntrfc-sim: %s\n", err.c_str());
       return 1;
@@ -94,8 +96,9 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   sim::Station1P station(cfg, sl.scenario, {drive_bus, ft_bus, master_bus});
-  std::fprintf(stderr, "ntrfc-sim: 1P laboratory (%s) on %s: drive node %u, F/T base 0x%02X, master 0x%03X\n",
-               scenario_path.c_str(), iface.c_str(), node, cfg.ft_base_id, cfg.master_base_id);
+  std::fprintf(stderr, "ntrfc-sim: 1P laboratory (%s): drive node %u on %s, F/T base 0x%02X on %s, master 0x%03X on %s\n",
+               scenario_path.c_str(), node, iface_of(bus_of[0]).c_str(), cfg.ft_base_id, iface_of(bus_of[1]).c_str(),
+               cfg.master_base_id, iface_of(bus_of[2]).c_str());
   pollfd fds[3];
   for (int i = 0; i < 3; ++i) fds[i] = {buses[i]->fd(), POLLIN, 0};
   int idle_ms = 0;
@@ -105,7 +108,7 @@ int main(int argc, char** argv) {
     const int n = ::poll(fds, 3, 50);
     if (n > 0) idle_ms = 0;
     else if ((idle_ms += 50) >= idle_limit_ms) {
-      std::fprintf(stderr, "ntrfc-sim: no frame on %s for %.1f s\n", iface.c_str(), idle_timeout_s);
+      std::fprintf(stderr, "ntrfc-sim: no frame for %.1f s\n", idle_timeout_s);
       rc = 1;
       break;
     }

@@ -74,7 +74,9 @@ void Station1P::on_sync() {
   w(board_.ft_axis) = plant_.contact_force() + ft_offset_N_;
   ft_.set_wrench(w);
   peak_force_N_ = std::fmax(peak_force_N_, std::fabs(plant_.contact_force()));
-  send_command();
+  // The station's cycle (master.station_rate): one command every so many control periods.
+  const auto every = static_cast<std::uint64_t>(std::llround(board_.control_rate_hz / board_.station_rate_hz()));
+  if ((syncs_seen_ - 1) % (every < 1 ? 1 : every) == 0) send_command();
 }
 
 void Station1P::send_command() {

@@ -1,7 +1,9 @@
 // The 1P laboratory the board tests share: ntrfc-board's runtime (Board1P) against host-sim's
-// Station1P on one in-process bus, each on its own filtered endpoints, as on vcan0, in lock-step.
+// Station1P on in-process buses (one per [[bus]] of the board config), each device on its own
+// filtered endpoint of its bus, as on vcan0 and vcan1, in lock-step.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -9,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/board/can_board.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/sim/station_1p.hpp"
 
@@ -23,7 +25,7 @@ inline const std::string kScenario1P = std::string(NTRFC_SOURCE_DIR) + "/host-si
 struct Lab1P {
   config::BoardConfig cfg;
   sim::Scenario1P scenario;
-  Bus bus;
+  std::array<Bus, 4> buses;  ///< [i]: the config's bus i
   Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
   hal::ManualClock clock;  ///< the board's time: one control period a tick
   std::unique_ptr<board::Board1P> board;
@@ -37,9 +39,13 @@ struct Lab1P {
     auto sl = sim::load_scenario_1p(kScenario1P, {});
     EXPECT_TRUE(sl.ok) << sl.error;
     scenario = sl.scenario;
-    for (Bus::Endpoint* e : {&b_amps, &b_ft, &b_master, &s_drive, &s_ft, &s_master}) bus.attach(*e);
+    EXPECT_LE(cfg.buses.size(), buses.size());
+    auto on = [&](int bus) -> Bus& { return buses[static_cast<std::size_t>(bus < 0 ? 0 : bus)]; };
+    for (Bus::Endpoint* e : {&b_amps, &s_drive}) on(cfg.joint_bus(0)).attach(*e);
+    for (Bus::Endpoint* e : {&b_ft, &s_ft}) on(cfg.ft_bus_index()).attach(*e);
+    for (Bus::Endpoint* e : {&b_master, &s_master}) on(cfg.master_bus_index()).attach(*e);
     auto set = [](Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
-    set(b_amps, board::amp_filters(cfg));
+    set(b_amps, board::amp_filters(cfg, cfg.joint_bus(0)));
     set(b_ft, board::ft_filters(cfg));
     set(b_master, board::master_filters(cfg));
     board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master}, clock, faults);

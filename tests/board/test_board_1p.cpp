@@ -1,6 +1,6 @@
 // ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus: the same
 // objects, frames and phases as ntrfc-board against ntrfc-sim on vcan0, in lock-step.
-#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/board/can_board.hpp"
 
 #include <cmath>
 #include <string>
@@ -168,10 +168,18 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"joint[1].node=2", "joint[1].node: no such [[joint]] table in the file (it has 1)"},
       {"servo.heartbeat_timeout_ms=20", "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms"},
       {"ft.calibration=\"guess\"", "ft.calibration: must be \"bus\""},
-      {"ft.base_id=0x30", "master.base_id: its frames (0x300..+2) overlap"},
+      {"ft.base_id=0x18", "ft.base_id: its frames (0x180..0x18F) include the CANopen identifier 0x181 of node 1"},
+      {"bus[0].name=\"can-0\"", "bus[0].name: must be 1 to 15 letters, digits or '_'"},
       {"master.control_timeout_ms=0", "master.control_timeout_ms: must be in [1, 10000]"},
       {"master.station_control=1", "master.station_control: must be"},
-      {"can.interface=\"\"", "can.interface: must be an interface name"},
+      {"bus[0].interface=\"\"", "bus[0].interface: must be an interface name"},
+      {"bus[1].name=\"can0\"", "bus[1].name: \"can0\" names another bus too"},
+      {"joint[0].bus=\"can7\"", "joint[0].bus: no [[bus]] is named \"can7\""},
+      {"master.station_rate=2000", "master.station_rate: must not exceed board.control_rate (1000 Hz)"},
+      // Everything on one bus: 996 bits of 1000 a period at worst-case frame lengths.
+      {"master.bus=\"can0\"", "bus[0]: can0 (vcan0): 99.6% of 1000 bits per 1 ms period, above the 80% a cyclic bus may "
+                                "carry; largest: F/T: READ_SG + 2 replies 305 bits, master link: RATE_LIN + RATE_ANG at "
+                                "1000 Hz 270 bits, drive (node 1): RPDO1 + TPDO1 230 bits"},
       {"master.reflect=1", "master.reflect: must be true or false"},
       {"board.colour=\"red\"", "board.colour: unknown field"},
       // A quoted newline stays on the error's one line (found by tests/fuzz/fuzz_board_config).

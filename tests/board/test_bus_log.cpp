@@ -63,7 +63,7 @@ TEST(BusLog, EveryFrameSentAndReceivedReachesTheFileFromTheWriterThread) {
   hal::LoggingCanBus logged(board_ep, log, clock);
   const std::string path = ntrfc::test::temp_path("ntrfc_bus_log.candump");
   board::BusLogger writer(log);
-  ASSERT_EQ(writer.open("", path, "can0"), "");
+  ASSERT_EQ(writer.open("", path, {"can0"}), "");
   writer.start();
   const std::uint8_t d[2] = {0x82, 0x00};
   for (int i = 0; i < 100; ++i) {

@@ -111,7 +111,7 @@ std::vector<Fault> faults() {
       {"F/T stale", {}, [](Lab& l) { l.station->ft_emulator().set_silent(true); }, true},
       {"F/T saturated", {}, [](Lab& l) { l.station->set_ft_offset_N(5000); }, true},
       {"F/T frozen", {}, [](Lab& l) { l.station->ft_emulator().set_frozen(true); }, true, false, false},
-      {"CAN bus-off", {}, [](Lab& l) { l.bus.set_state(hal::CanBusState::kBusOff); }, true, true},
+      {"CAN bus-off", {}, [](Lab& l) { l.buses[static_cast<std::size_t>(l.cfg.joint_bus(0))].set_state(hal::CanBusState::kBusOff); }, true, true},
       {"master link loss (holding)", {}, [](Lab& l) { l.station->set_master_silent(true); }, false},
   };
 }

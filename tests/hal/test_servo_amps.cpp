@@ -94,7 +94,7 @@ TEST(ServoAmps, LifecycleGatesTheControlTick) {
   r.drives_poll();
   ASSERT_EQ(r.call_until_done(&Amps::configure, 2000), Result::kOk);
   EXPECT_EQ(r.amps->phase(), ServoPhase::kConfigured);
-  for (int i = 0; i < kN; ++i) EXPECT_GE(r.amps->master().tpdo_count(i), 3u) << "configured before the actual position is known";
+  for (int i = 0; i < kN; ++i) EXPECT_GE(r.amps->tpdos(i), 3u) << "configured before the actual position is known";
   JointCommand<double, kN> cmd;
   EXPECT_EQ(r.amps->write_command(cmd), DeviceStatus::kFault);  // communication up, not enabled: no commands
   r.drives_poll();

@@ -9,7 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "../board/lab_1p.hpp"
-#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/board/can_board.hpp"
 #include "ntrfc/hal/board_runtime.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 #include "ntrfc/sim/lab_1p.hpp"

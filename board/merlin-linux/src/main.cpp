@@ -24,8 +24,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "ntrfc/board/board_1p.hpp"
+#include "ntrfc/board/can_board.hpp"
 #include "ntrfc/board/bus_logger.hpp"
+#include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
 #include "ntrfc/config/cli.hpp"
 #include "ntrfc/hal/can/log.hpp"
@@ -53,6 +54,17 @@ const PosixClock<CLOCK_MONOTONIC> g_clock;
 /// Wall-clock time for the bus log's stamps (the kernel stamps received frames the same way).
 const PosixClock<CLOCK_REALTIME> g_wall_clock;
 std::int64_t now_ns() { return static_cast<std::int64_t>(g_clock.now_ns()); }
+
+nlohmann::ordered_json bus_loads_json(const std::vector<ntrfc::config::BusLoad>& loads) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const auto& l : loads) {
+    nlohmann::ordered_json terms = nlohmann::ordered_json::array();
+    for (const auto& t : l.terms) terms.push_back({{"what", t.what}, {"bits", t.bits}});
+    a.push_back({{"bus", l.name}, {"interface", l.interface}, {"bitrate", l.bitrate_bps}, {"bits_per_period", l.bits},
+                 {"load", l.load}, {"terms", terms}});
+  }
+  return a;
+}
 
 timespec to_timespec(std::int64_t ns) {
   timespec t{};
@@ -96,34 +108,46 @@ int main(int argc, char** argv) {
   }
   const config::BoardConfig& cfg = load.config;
 
-  // One socket per device, each filtered to its identifiers.
+  // One socket per device, on its bus's interface, each filtered to its identifiers.
   hal::SocketCanBus amps_bus, ft_bus, master_bus;
   struct Open {
     hal::SocketCanBus* bus;
+    int bus_index;
     board::DeviceFilters filters;
     const char* what;
   };
-  Open opens[] = {{&amps_bus, board::amp_filters(cfg), "servo amplifiers"},
-                  {&ft_bus, board::ft_filters(cfg), "F/T sensor"},
-                  {&master_bus, board::master_filters(cfg), "master link"}};
+  Open opens[] = {{&amps_bus, cfg.joint_bus(0), board::amp_filters(cfg, cfg.joint_bus(0)), "servo amplifiers"},
+                  {&ft_bus, cfg.ft_bus_index(), board::ft_filters(cfg), "F/T sensor"},
+                  {&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"}};
   for (auto& o : opens) {
-    const std::string err = o.bus->open(cfg.can_interface, cfg.rcvbuf_bytes);
+    const config::BusConfig& bus = cfg.buses[static_cast<std::size_t>(o.bus_index)];
+    const std::string err = o.bus->open(bus.interface, bus.rcvbuf_bytes);
     if (!err.empty()) {
       std::fprintf(stderr, "ntrfc-board: %s socket: %s\n", o.what, err.c_str());
       return 1;
     }
     o.bus->set_filters(o.filters.f.data(), o.filters.n);
   }
+  const std::vector<config::BusLoad> loads = config::bus_loads(cfg);
+  for (const config::BusLoad& l : loads) std::fprintf(stderr, "ntrfc-board: bus %s\n", l.summary().c_str());
   // The bus log: every frame the devices send and receive goes into a lock-free ring, which a
   // thread of normal priority writes to the files (started before the loop takes SCHED_FIFO, so
   // that it does not inherit it). The loop touches no file.
   const bool logging = !cfg.log_pcap.empty() || !cfg.log_candump.empty();
   static hal::FrameLog frame_log;
   board::BusLogger logger(frame_log);
-  hal::LoggingCanBus amps_log(amps_bus, frame_log, g_wall_clock), ft_log(ft_bus, frame_log, g_wall_clock),
-      master_log(master_bus, frame_log, g_wall_clock);
+  auto log_bus = [&](hal::SocketCanBus& b, int index) {
+    return hal::LoggingCanBus(b, frame_log, g_wall_clock, static_cast<std::uint8_t>(index));
+  };
+  hal::LoggingCanBus amps_log = log_bus(amps_bus, opens[0].bus_index), ft_log = log_bus(ft_bus, opens[1].bus_index),
+                     master_log = log_bus(master_bus, opens[2].bus_index);
   if (logging) {
-    const std::string err = logger.open(cfg.log_pcap, cfg.log_candump, cfg.can_interface);
+    std::vector<std::string> ifaces, names;
+    for (const config::BusConfig& b : cfg.buses) {
+      ifaces.push_back(b.interface);
+      names.push_back(b.name);
+    }
+    const std::string err = logger.open(cfg.log_pcap, cfg.log_candump, ifaces, names);
     if (!err.empty()) {
       std::fprintf(stderr, "ntrfc-board: %s\n", err.c_str());
       return 1;
@@ -150,8 +174,8 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   board::Board1P b(cfg, {amps_dev, ft_dev, master_dev}, g_clock);
-  std::fprintf(stderr, "ntrfc-board: %s on %s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.can_interface.c_str(),
-               cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
+  std::fprintf(stderr, "ntrfc-board: %s on %zu bus%s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.buses.size(),
+               cfg.buses.size() == 1 ? "" : "es", cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
   std::int64_t deadline = now_ns();
@@ -201,6 +225,7 @@ int main(int argc, char** argv) {
                  {"k_F", b.k_F()},
                  {"F_M_mean_last_500", std::isfinite(mean_f) ? json(mean_f) : json(nullptr)},
                  {"F_expected", expected},
+                 {"bus_loads", bus_loads_json(loads)},
                  {"frames_logged", logged},
                  {"frames_log_dropped", log_dropped},
                  {"supervisor", to_string(b.supervisor().state())},

@@ -99,6 +99,7 @@ class NtrfcController {
   static constexpr int kCart = Kinematics::kCart;
   static constexpr int kJoints = Kinematics::kJoints;
   using ScalarType = Scalar;
+  using KinematicsType = Kinematics;
   using Params = NtrfcParams<Scalar, kCart, kJoints>;
   using Inputs = NtrfcInputs<Scalar, kCart, kJoints>;
   using Outputs = NtrfcOutputs<Scalar, kCart, kJoints>;

@@ -1,9 +1,14 @@
 #include "ntrfc/config/board_config.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+
+#include "ntrfc/config/bus_load.hpp"
 #include <cstdio>
 #include <limits>
 #include <set>
+#include <utility>
 
 namespace ntrfc::config {
 
@@ -32,6 +37,13 @@ const char* BoardConfig::model_name() const {
                                                                                  : "?";
 }
 
+int BoardConfig::bus_index(const std::string& name) const {
+  if (name.empty()) return buses.empty() ? -1 : 0;
+  for (std::size_t i = 0; i < buses.size(); ++i)
+    if (buses[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 int BoardConfig::ticks(double ms) const {
   const double t = std::ceil(ms * 1e-3 * control_rate_hz - 1e-9);
   return t < 1 ? 1 : static_cast<int>(t);
@@ -51,35 +63,92 @@ std::string fmt(double v) {
   return b;
 }
 
+Schema<BusConfig> bus_schema() {
+  Schema<BusConfig> s("[[bus]]");
+  s.text("", "name", &BusConfig::name, "what the devices call the bus (their bus = \"...\")").required = true;
+  s.text("", "interface", &BusConfig::interface, "the SocketCAN interface it is on (1 to 15 characters)").required = true;
+  s.number("", "bitrate", &BusConfig::bitrate_bps, "bit/s", Range::closed(10e3, 1e6), "the bus's bit rate: its load is checked against it");
+  s.integer("", "rcvbuf_bytes", &BusConfig::rcvbuf_bytes, 0, 64 << 20, "B", "socket receive buffer (SO_RCVBUFFORCE); 0: the kernel's");
+  return s;
+}
+
 Schema<JointConfig> joint_schema() {
   Schema<JointConfig> s("[[joint]]");
   s.text("", "name", &JointConfig::name, "the joint's name (for messages)").required = true;
+  s.text("", "bus", &JointConfig::bus, "the bus its amplifier is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("", "node", &JointConfig::node, 1, 127, "", "CANopen node id of the joint's amplifier").required = true;
-  s.choice_at("", "type", {"revolute", "prismatic"}, [](JointConfig& j, int i) { j.prismatic = i == 1; },
-              [](const JointConfig& j) { return j.prismatic ? 1 : 0; }, "revolute joints are in rad, prismatic ones in m")
-      .required = true;
+  const char* arms = "the arm's";
+  s.choice_at("", "type", {"revolute", "prismatic"}, [](JointConfig& j, int i) { j.type = i; j.prismatic = i == 1; },
+              [](const JointConfig& j) { return j.type < 0 ? 0 : j.type; }, "revolute joints are in rad, prismatic ones in m")
+      .default_note = arms;
   s.number("", "encoder_counts_per_rev", &JointConfig::encoder_counts_per_rev, "counts", Range::closed(1, 1e9),
            "motor encoder counts per motor revolution")
-      .required = true;
+      .default_note = arms;
   s.number("", "gear_ratio", &JointConfig::gear_ratio, "", Range::closed(1e-3, 1e5),
            "motor revolutions per joint revolution (or per screw turn)")
-      .required = true;
-  s.number("", "screw_lead", &JointConfig::screw_lead_m, "m", Range::closed(1e-6, 1), "prismatic joints: travel per screw turn");
+      .default_note = arms;
+  s.number("", "screw_lead", &JointConfig::screw_lead_m, "m", Range::closed(1e-6, 1), "prismatic joints: travel per screw turn")
+      .default_note = arms;
   s.integer("", "direction", &JointConfig::direction, -1, 1, "", "1, or -1 when the encoder counts against the joint's + direction")
-      .required = true;
+      .default_note = arms;
   s.integer("", "zero_counts", &JointConfig::zero_counts, -2147483647LL, 2147483647LL, "counts", "encoder reading at joint position 0")
       .required = true;
-  s.number("", "min", &JointConfig::min, "rad or m", Range::closed(-1e3, 1e3), "position limit, low").required = true;
-  s.number("", "max", &JointConfig::max, "rad or m", Range::closed(-1e3, 1e3), "position limit, high").required = true;
-  s.number("", "max_rate", &JointConfig::max_rate, "rad/s or m/s", Range::closed(1e-9, 1e3), "rate limit").required = true;
+  s.number("", "min", &JointConfig::min, "rad or m", Range::closed(-1e3, 1e3), "position limit, low").default_note = arms;
+  s.number("", "max", &JointConfig::max, "rad or m", Range::closed(-1e3, 1e3), "position limit, high").default_note = arms;
+  s.number("", "max_rate", &JointConfig::max_rate, "rad/s or m/s", Range::closed(1e-9, 1e3), "rate limit").default_note = arms;
   return s;
 }
+
+}  // namespace
+
+void BoardConfig::fill_from_arm() {
+  const ArmDescription& a = arm();
+  auto nan = [](double v) { return std::isnan(v); };
+  for (std::size_t i = 0; i < joints.size() && i < static_cast<std::size_t>(a.dof); ++i) {
+    JointConfig& j = joints[i];
+    const JointModel<double>& m = a.chain.joints[i];
+    if (j.type < 0) {
+      j.type = m.type == JointType::kPrismatic ? 1 : 0;
+      j.prismatic = j.type == 1;
+    }
+    if (nan(j.encoder_counts_per_rev)) j.encoder_counts_per_rev = a.encoder_counts_per_rev[i];
+    if (nan(j.gear_ratio)) j.gear_ratio = a.gear_ratio[i];
+    if (nan(j.screw_lead_m)) j.screw_lead_m = a.screw_lead_m[i];
+    if (j.direction == 0) j.direction = a.direction[i];
+    if (nan(j.min)) j.min = m.lower;
+    if (nan(j.max)) j.max = m.upper;
+    if (nan(j.max_rate)) j.max_rate = m.max_rate;
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (nan(tool_xyz_m[k])) tool_xyz_m[k] = a.tool_xyz[k];
+    if (nan(tool_rpy_rad[k])) tool_rpy_rad[k] = a.tool_rpy[k];
+  }
+}
+
+namespace {
 
 std::string validate(const BoardConfig& c) {
   if (c.joint_count() != 1)
     return "board.model: the Linux board runs the 1p model so far (\"" + std::string(c.model_name()) +
            "\": the 6-dof board over CAN is issue 13)";
-  if (c.can_interface.empty() || c.can_interface.size() > 15) return "can.interface: must be an interface name of 1 to 15 characters";
+  if (c.buses.empty()) return "bus: at least one [[bus]] table is needed (name, interface)";
+  for (std::size_t b = 0; b < c.buses.size(); ++b) {
+    const std::string sec = "bus[" + std::to_string(b) + "]";
+    if (c.buses[b].interface.empty() || c.buses[b].interface.size() > 15)
+      return sec + ".interface: must be an interface name of 1 to 15 characters";
+    const std::string& name = c.buses[b].name;
+    const bool word = !name.empty() && name.size() <= 15 &&
+                      std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; });
+    if (!word) return sec + ".name: must be 1 to 15 letters, digits or '_' (it names the bus's log files too)";
+    for (std::size_t k = 0; k < b; ++k)
+      if (c.buses[k].name == c.buses[b].name) return sec + ".name: \"" + c.buses[b].name + "\" names another bus too";
+  }
+  for (std::size_t j = 0; j < c.joints.size(); ++j)
+    if (c.bus_index(c.joints[j].bus) < 0) return "joint[" + std::to_string(j) + "].bus: no [[bus]] is named \"" + c.joints[j].bus + "\"";
+  if (c.ft_bus_index() < 0) return "ft.bus: no [[bus]] is named \"" + c.ft_bus + "\"";
+  if (c.master_bus_index() < 0) return "master.bus: no [[bus]] is named \"" + c.master_bus + "\"";
+  if (c.master_station_rate_hz > c.control_rate_hz)
+    return "master.station_rate: must not exceed board.control_rate (" + fmt(c.control_rate_hz) + " Hz): the board reads one command a tick";
   if (c.heartbeat_timeout_ms <= c.heartbeat_producer_ms)
     return "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms (" + std::to_string(c.heartbeat_producer_ms) + ")";
   if (1000.0 / c.control_rate_hz != std::floor(1000.0 / c.control_rate_hz))
@@ -91,6 +160,9 @@ std::string validate(const BoardConfig& c) {
   for (std::size_t i = 0; i < c.joints.size(); ++i) {
     const JointConfig& j = c.joints[i];
     const std::string sec = "joint[" + std::to_string(i) + "]";
+    for (const auto& [v, key] : {std::pair<double, const char*>{j.encoder_counts_per_rev, "encoder_counts_per_rev"},
+                                 {j.gear_ratio, "gear_ratio"}, {j.min, "min"}, {j.max, "max"}, {j.max_rate, "max_rate"}})
+      if (!(v > -1e300 && v < 1e300)) return sec + "." + key + ": missing (the arm gives none)";
     if (j.prismatic && !(j.screw_lead_m > 0)) return sec + ".screw_lead: missing (a prismatic joint needs its screw lead)";
     if (j.direction == 0) return sec + ".direction: must be 1 or -1";
     if (!(j.min < j.max)) return sec + ".min: must be below " + sec + ".max (" + fmt(j.max) + ")";
@@ -108,17 +180,32 @@ std::string validate(const BoardConfig& c) {
   }
   // Identifier clashes between the devices on one bus.
   const std::uint32_t ft_lo = static_cast<std::uint32_t>(c.ft_base_id) << 4, ft_hi = ft_lo + 0xF;
-  auto clashes = [&](std::uint32_t id) { return id >= ft_lo && id <= ft_hi; };
   const std::uint32_t master_frames = c.master_station_control ? 4 : 3;
-  for (std::uint32_t k = 0; k < master_frames; ++k)
-    if (clashes(c.master_base_id + k))
-      return "master.base_id: its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) +
-             ") overlap the F/T sensor's identifiers";
-  for (const auto& j : c.joints)
-    for (std::uint32_t base : {0x080u, 0x180u, 0x200u, 0x580u, 0x600u, 0x700u})
-      if (clashes(base + j.node) || (base + j.node >= c.master_base_id && base + j.node < c.master_base_id + master_frames))
-        return "ft.base_id: an identifier of the F/T sensor or the master link is also a CANopen identifier of node " +
-               std::to_string(j.node);
+  const bool ft_with_master = c.ft_bus_index() == c.master_bus_index();
+  auto in_ft = [&](std::uint32_t id) { return id >= ft_lo && id <= ft_hi; };
+  auto in_master = [&](std::uint32_t id) { return id >= c.master_base_id && id < c.master_base_id + master_frames; };
+  if (ft_with_master)
+    for (std::uint32_t k = 0; k < master_frames; ++k)
+      if (in_ft(c.master_base_id + k))
+        return "master.base_id: its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) +
+               ") overlap the F/T sensor's identifiers";
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const int bus = c.joint_bus(static_cast<int>(j));
+    for (std::uint32_t base : {0x080u, 0x180u, 0x200u, 0x580u, 0x600u, 0x700u}) {
+      const std::uint32_t id = base + c.joints[j].node;
+      const std::string clash = " CANopen identifier " + hex(id) + " of node " + std::to_string(c.joints[j].node) + " on the same bus";
+      if (bus == c.ft_bus_index() && in_ft(id))
+        return "ft.base_id: its frames (" + hex(ft_lo) + ".." + hex(ft_hi) + ") include the" + clash;
+      if (bus == c.master_bus_index() && in_master(id))
+        return "master.base_id: its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) + ") include the" + clash;
+    }
+  }
+  // Each bus's worst-case load per control period.
+  const std::vector<BusLoad> loads = bus_loads(c);
+  for (std::size_t b = 0; b < loads.size(); ++b)
+    if (loads[b].load > kMaxBusLoad)
+      return "bus[" + std::to_string(b) + "]: " + loads[b].summary() + ", above the " + fmt(100 * kMaxBusLoad) +
+             "% a cyclic bus may carry; largest: " + loads[b].largest();
   return "";
 }
 
@@ -135,9 +222,6 @@ Schema<BoardConfig> make_schema() {
       .required = true;
   s.integer("board", "rt_priority", &C::rt_priority, 1, 99, "", "SCHED_FIFO priority of the control loop").required = true;
   s.flag("board", "lock_memory", &C::lock_memory, "mlockall before the loop").required = true;
-  s.text("can", "interface", &C::can_interface, "SocketCAN interface (1 to 15 characters)").required = true;
-  s.integer("can", "rcvbuf_bytes", &C::rcvbuf_bytes, 0, 64 << 20, "B", "socket receive buffer (SO_RCVBUFFORCE); 0: the kernel's")
-      .required = true;
   s.integer("servo", "heartbeat_producer_ms", &C::heartbeat_producer_ms, 1, 10000, "ms", "written to each drive's 0x1017").required = true;
   s.integer("servo", "heartbeat_timeout_ms", &C::heartbeat_timeout_ms, 1, 60000, "ms", "a drive silent this long: fault").required = true;
   s.integer("servo", "response_timeout_ms", &C::response_timeout_ms, 1, 60000, "ms", "boot-up, each SDO, each enable step")
@@ -148,9 +232,20 @@ Schema<BoardConfig> make_schema() {
   s.per_axis("ntrfc", "rate_scale", &C::rate_scale, axes, "", Range::closed(0, 1e3), "operator rate scale per axis").required = true;
   s.per_axis("ntrfc", "deadband", &C::deadband, axes, "N or N m", Range::closed(0, 1e4), "F/T deadband half-width per axis").required = true;
   s.number("ntrfc", "lpf_cutoff_hz", &C::lpf_cutoff_hz, "Hz", Range::closed(0, 1e4), "FMA low-pass corner; 0: off").required = true;
+  s.number("ntrfc", "sigma_threshold", &C::sigma_threshold, "", Range::closed(0, 1),
+           "resolved rate (arms): damped least squares below this smallest singular value of J_M");
+  s.number("ntrfc", "lambda_max", &C::lambda_max, "", Range::closed(0, 1), "resolved rate (arms): the largest damping");
+  s.array("tool", "xyz", &C::tool_xyz_m, "m", Range::closed(-10, 10), "the tool point (origin of {M}) in the flange frame (arms)")
+      .default_note = "the arm's";
+  s.array("tool", "rpy", &C::tool_rpy_rad, "rad", Range::closed(-10, 10), "the tool frame's roll, pitch, yaw on the flange (arms)")
+      .default_note = "the arm's";
+  s.number("tool", "payload_mass", &C::payload_mass_kg, "kg", Range::closed(0, 1e3),
+           "the mass outboard of the F/T sensor, whose weight the controller takes off the reading (arms; 0: none)");
+  s.array("tool", "payload_com", &C::payload_com_S_m, "m", Range::closed(-10, 10), "its centre of mass in the sensor frame {S}");
   s.per_axis("servo_pd", "kP", &C::kP, joints, "N/m or N m/rad", Range::closed(0, 1e9), "the firmware's PD per joint (effort-mode boards)")
       .required = true;
   s.per_axis("servo_pd", "kD", &C::kD, joints, "N s/m or N m s/rad", Range::closed(0, 1e9), "the firmware's PD per joint").required = true;
+  s.text("ft", "bus", &C::ft_bus, "the bus the sensor is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("ft", "base_id", &C::ft_base_id, 0, 0x7F, "", "ATI Net CAN base id: identifiers base<<4 .. +15").required = true;
   s.integer("ft", "axis", &C::ft_axis, 0, 5, "", "the sensor axis a 1-axis model reads (0..5: Fx..Tz)").required = true;
   s.choice_at("ft", "calibration", {"bus", "config"}, [](C& c, int i) { c.ft_calibration_from_bus = i == 0; },
@@ -163,12 +258,16 @@ Schema<BoardConfig> make_schema() {
   s.integer("ft", "counts_per_torque", &C::ft_counts_per_torque, 1, 0xFFFFFFFFLL, "counts/(N m)", "ft.calibration = \"config\"");
   s.integer("ft", "stale_ticks", &C::ft_stale_ticks, 1, 1000, "ticks", "no new reading for longer: stale").required = true;
   s.flag("ft", "tare", &C::ft_tare, "take the first reading as the zero").required = true;
+  s.text("master", "bus", &C::master_bus, "the bus the master link is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("master", "base_id", &C::master_base_id, 0, 0x7FC, "", "master link identifiers base .. +2 (+3 with station control)")
       .required = true;
   s.integer("master", "timeout_ms", &C::master_timeout_ms, 1, 10000, "ms", "no command this long: the link is lost (holding)")
       .required = true;
   s.integer("master", "axis", &C::master_axis, 0, 5, "", "the master axis a 1-axis model reads").required = true;
   s.flag("master", "reflect", &C::master_reflect, "send force reflection frames").required = true;
+  s.number("master", "station_rate", &C::master_station_rate_hz, "Hz", Range::closed(0, 10000),
+           "the station's cycle: RATE and CONTROL frames this often (the load check; the simulated station sends at it)")
+      .default_note = "board.control_rate";
   s.flag("master", "station_control", &C::master_station_control,
          "the station's CONTROL frames carry the emergency stop and reset; a stop waits for the reset");
   s.integer("master", "control_timeout_ms", &C::master_control_timeout_ms, 1, 10000, "ms", "CONTROL frames silent this long: emergency stop");
@@ -177,18 +276,26 @@ Schema<BoardConfig> make_schema() {
   s.number("supervisor", "following_error_max", &C::following_error_max, "rad or m", Range::closed(1e-6, 10), "|theta_C - theta_A| above: fault")
       .required = true;
   s.number("supervisor", "ft_range", &C::ft_range, "N", Range::closed(1e-3, 1e6), "|F_S| at or beyond: the sensor is saturated").required = true;
+  s.number("supervisor", "ft_range_torque", &C::ft_range_torque, "N m", Range::closed(1e-3, 1e6),
+           "|M_S| at or beyond: the sensor is saturated (arms)");
+  s.number("supervisor", "contact_moment_max", &C::contact_moment_max, "N m", Range::closed(1e-3, 1e5),
+           "|M_M| above: protective stop (arms)");
   s.integer("supervisor", "ft_frozen_ms", &C::ft_frozen_ms, 1, 60000, "ms", "an axis unchanged this long while moving: frozen")
       .required = true;
   s.integer("supervisor", "overruns_in_row", &C::overruns_in_row, 1, 1000, "", "deadline overruns in a row: fault").required = true;
   s.integer("supervisor", "hold_ramp_ms", &C::hold_ramp_ms, 1, 10000, "ms", "holding: the command ramps to zero within this").required = true;
-  s.number("supervisor", "xddot_max", &C::xddot_max, "m/s^2 or rad/s^2", Range::closed(1e-6, 1e6), "rate of change of the summed command")
+  s.number("supervisor", "xddot_max", &C::xddot_max, "m/s^2 or rad/s^2", Range::closed(0, 1e6),
+           "rate of change of the summed command; 0: no limit")
       .required = true;
-  s.number("supervisor", "thetaddot_max", &C::thetaddot_max, "rad/s^2 or m/s^2", Range::closed(1e-6, 1e6), "joint acceleration limit")
+  s.number("supervisor", "thetaddot_max", &C::thetaddot_max, "rad/s^2 or m/s^2", Range::closed(0, 1e6), "joint acceleration limit; 0: no limit")
       .required = true;
   s.text("log", "pcap", &C::log_pcap, "bus log as a pcap capture (\"\": none)").required = true;
   s.text("log", "candump", &C::log_candump, "bus log as candump lines (\"\": none)").required = true;
+  static const Schema<BusConfig> bus_rows = bus_schema();
+  s.table_array("bus", &C::buses, bus_rows, "one table per CAN bus (name, interface, bitrate)");
   static const Schema<JointConfig> rows = joint_schema();
   s.table_array("joint", &C::joints, rows, "one table per joint, in order");
+  s.complete([](C& c) { c.fill_from_arm(); });
   s.validate(validate);
   return s;
 }

@@ -1,5 +1,7 @@
-// The Linux controller board's configuration (TOML, board/merlin-linux/config/*.toml): the CAN
-// interface, the servo amplifiers' node ids and encoder scaling, the controller's gains and
+// The Linux controller board's configuration (TOML, board/merlin-linux/config/*.toml): its CAN
+// buses (any number of SocketCAN interfaces; every device names the bus it is on, and each bus's
+// worst-case load per control period is checked, config/bus_load.hpp), the servo amplifiers' node
+// ids and encoder scaling, the controller's gains and
 // limits, the F/T sensor and the master link, real-time settings and bus logging. SI units.
 // Declared once as a schema (board_config_schema(): every field's type, unit, range, default and
 // doc), read once at start-up; the control loop sees plain values. Shared by the board and by
@@ -8,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,17 +19,29 @@
 
 namespace ntrfc::config {
 
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct BusConfig {
+  std::string name;               ///< what the devices call it ("can0")
+  std::string interface;          ///< the SocketCAN interface it is on ("can0", "vcan0")
+  double bitrate_bps = 1e6;       ///< the bus's bit rate (the load check)
+  int rcvbuf_bytes = 0;           ///< socket receive buffer (SO_RCVBUFFORCE); 0: the kernel's
+};
+
 struct JointConfig {
   std::string name;
+  std::string bus;                  ///< the bus its amplifier is on ("": the first)
   std::uint8_t node = 1;            ///< CANopen node id of the joint's amplifier (1..127)
+  // The arm's (arms.hpp) where the file gives none: NaN, or direction 0.
+  int type = -1;                    ///< 0 revolute (rad), 1 prismatic (m); -1: the arm's
   bool prismatic = false;           ///< "prismatic" joints are in m, "revolute" in rad
-  double encoder_counts_per_rev = 4096;  ///< motor encoder counts per motor revolution
-  double gear_ratio = 1;            ///< motor revolutions per joint revolution (or per screw turn)
-  double screw_lead_m = 0;          ///< prismatic: joint travel per screw turn, m
-  int direction = 1;                ///< -1 when the encoder counts against the joint's + direction
+  double encoder_counts_per_rev = kNaN;  ///< motor encoder counts per motor revolution
+  double gear_ratio = kNaN;         ///< motor revolutions per joint revolution (or per screw turn)
+  double screw_lead_m = kNaN;       ///< prismatic: joint travel per screw turn, m
+  int direction = 0;                ///< -1 when the encoder counts against the joint's + direction
   std::int32_t zero_counts = 0;     ///< encoder reading at joint position 0
-  double min = 0, max = 0;          ///< position limits (rad or m)
-  double max_rate = 0;              ///< rate limit (rad/s or m/s)
+  double min = kNaN, max = kNaN;    ///< position limits (rad or m)
+  double max_rate = kNaN;           ///< rate limit (rad/s or m/s)
 
   /// Encoder counts per joint unit (rad or m), signed by direction.
   double counts_per_unit() const;
@@ -42,9 +57,8 @@ struct BoardConfig {
   int rt_priority = 80;           ///< SCHED_FIFO priority (1..99)
   bool lock_memory = true;        ///< mlockall
 
-  // [can]
-  std::string can_interface = "can0";
-  int rcvbuf_bytes = 0;           ///< 0: the kernel's default receive buffer
+  // [[bus]]
+  std::vector<BusConfig> buses;
 
   // [servo]
   int heartbeat_producer_ms = 50;
@@ -57,10 +71,18 @@ struct BoardConfig {
   // [ntrfc], one value per Cartesian axis of the model
   std::vector<double> k_F, rate_scale, deadband;
   double lpf_cutoff_hz = 0;       ///< the FMA low-pass corner (0: off)
+  double sigma_threshold = 0.04;  ///< resolved rate: damped least squares below this sigma_min (arms)
+  double lambda_max = 0.04;       ///< ... with at most this damping
+  // [tool] the tool point and frame on the flange, and the payload outboard of the sensor (arms)
+  std::array<double, 3> tool_xyz_m{kNaN, kNaN, kNaN};    ///< NaN: the arm's
+  std::array<double, 3> tool_rpy_rad{kNaN, kNaN, kNaN};  ///< NaN: the arm's
+  double payload_mass_kg = 0;                            ///< 0: no gravity compensation
+  std::array<double, 3> payload_com_S_m{0, 0, 0};        ///< its centre of mass in {S}
   // [servo_pd], one value per joint: the firmware's PD (effort mode; CSP amps close their own loops)
   std::vector<double> kP, kD;
 
   // [ft]
+  std::string ft_bus;               ///< "": the first bus
   std::uint8_t ft_base_id = 1;
   int ft_axis = 0;                  ///< the sensor axis a 1-axis model reads (0..5: Fx..Tz)
   bool ft_calibration_from_bus = true;
@@ -70,7 +92,10 @@ struct BoardConfig {
   bool ft_tare = true;              ///< take the first reading as the zero
 
   // [master]
+  std::string master_bus;           ///< "": the first bus
   std::uint32_t master_base_id = 0x300;
+  /// The station's cycle (Hz): RATE and CONTROL frames this often; 0: once a control period.
+  double master_station_rate_hz = 0;
   int master_timeout_ms = 20;
   int master_axis = 0;              ///< the master axis a 1-axis model reads
   bool master_reflect = true;       ///< send force reflection frames
@@ -83,11 +108,13 @@ struct BoardConfig {
   double contact_force_max = 30;      ///< N: protective stop above
   double following_error_max = 0.02; ///< |theta_C - theta_A| (rad or m)
   double ft_range = 100;              ///< |F_S| at or beyond: the sensor is saturated (N)
+  double ft_range_torque = 10;        ///< ... (N m), arms
+  double contact_moment_max = 20;     ///< N m: protective stop above (arms)
   int ft_frozen_ms = 500;
   int overruns_in_row = 3;
   int hold_ramp_ms = 100;             ///< master lost: command to zero within this
-  double xddot_max = 5;               ///< rate-of-change limit on the summed command (m/s^2 or rad/s^2)
-  double thetaddot_max = 10;          ///< joint acceleration limit (rad/s^2 or m/s^2)
+  double xddot_max = 5;               ///< rate-of-change limit on the summed command (m/s^2 or rad/s^2); 0: none
+  double thetaddot_max = 10;          ///< joint acceleration limit (rad/s^2 or m/s^2); 0: none
 
   // [log]
   std::string log_pcap, log_candump;
@@ -97,8 +124,16 @@ struct BoardConfig {
   /// The arm the board drives.
   const ArmDescription& arm() const;
   int joint_count() const { return arm().dof; }
+  /// The arm's own values in every joint and tool field the file left unset.
+  void fill_from_arm();
   int cart_axes() const { return joint_count() == 1 ? 1 : 6; }
   double period_s() const { return 1.0 / control_rate_hz; }
+  /// The index into buses of a device's bus name ("" is the first bus), or -1.
+  int bus_index(const std::string& name) const;
+  int joint_bus(int j) const { return bus_index(joints[static_cast<std::size_t>(j)].bus); }
+  int ft_bus_index() const { return bus_index(ft_bus); }
+  int master_bus_index() const { return bus_index(master_bus); }
+  double station_rate_hz() const { return master_station_rate_hz > 0 ? master_station_rate_hz : control_rate_hz; }
   int ticks(double ms) const;
 };
 

@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/rigid.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
@@ -24,10 +25,14 @@ namespace ntrfc::sim {
 using Wrench6 = Vec<double, 6>;
 using Q6 = Joints<double, 6>;
 
-/// The controller's view of the laboratory, derived from the scenario: the chain, the sensor and
-/// tool frames and the payload (holder + peg) outboard of the sensor. A board reads the same
-/// from its configuration.
-/// In the controller's scalar (double or float).
+/// The laboratory as a board config (config/board_config.hpp): the arm, the control rate, the
+/// controller's gains and limits, the tool and the payload (holder + peg) outboard of the sensor,
+/// the supervisor's limits; one bus, no layout. The lab and the 6-dof board over CAN take their
+/// controller, supervisor and kinematics from it through config/controller_setup.hpp.
+config::BoardConfig board_config_of(const Scenario6& s);
+
+/// The controller's view of the laboratory: config::arm_kinematics of board_config_of(s), in the
+/// controller's scalar (double or float).
 template <class S = double>
 SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s);
 

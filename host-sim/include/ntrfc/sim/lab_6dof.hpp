@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "ntrfc/config/controller_setup.hpp"
 #include "ntrfc/controller.hpp"
 #include "ntrfc/hal/board_runtime.hpp"
 #include "ntrfc/hal/fault_devices.hpp"
@@ -81,49 +82,11 @@ class Lab6 {
 
  private:
   static typename Controller::Params params(const Scenario6& s) {
-    const SerialChainConfig<S, 6> kin = lab_kinematics<S>(s);
-    typename Controller::Params p;
-    p.dt_s = static_cast<S>(s.dt_s());
-    for (int i = 0; i < 3; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      p.law.K_F(i) = static_cast<S>(s.K_F_lin_m_per_Ns[k]);
-      p.law.K_F(3 + i) = static_cast<S>(s.K_F_ang_rad_per_Nms[k]);
-      p.fma.deadband_S(i) = static_cast<S>(s.deadband_N);
-      p.fma.deadband_S(3 + i) = static_cast<S>(s.deadband_Nm);
-    }
-    p.fma.lpf_cutoff_hz = static_cast<S>(s.lowpass_hz);
-    for (int i = 0; i < 6; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      p.servo.kP(i) = static_cast<S>(s.kP_Nm_per_rad[k]);
-      p.servo.kD(i) = static_cast<S>(s.kD_Nms_per_rad[k]);
-      p.theta_min(i) = kin.chain.joints[k].lower;
-      p.theta_max(i) = kin.chain.joints[k].upper;
-      p.thetadot_max(i) = static_cast<S>(s.velocity_limit_rad_s[k]);
-    }
-    return p;
+    return config::controller_params<typename Controller::Params, 6, 6>(board_config_of(s));
   }
 
   static typename Sup::Limits limits(const Scenario6& s) {
-    const SerialChainConfig<S, 6> kin = lab_kinematics<S>(s);
-    typename Sup::Limits lim;
-    for (int i = 0; i < 6; ++i) {
-      const size_t k = static_cast<size_t>(i);
-      lim.theta_min(i) = kin.chain.joints[k].lower;
-      lim.theta_max(i) = kin.chain.joints[k].upper;
-      lim.thetadot_max(i) = static_cast<S>(s.velocity_limit_rad_s[k]);
-      lim.following_error_max(i) = static_cast<S>(s.sup_following_error_deg * 3.14159265358979323846 / 180.0);
-      lim.ft_range(i) = static_cast<S>(i < 3 ? s.ft_range_N : s.ft_range_Nm);
-    }
-    const double ticks_per_ms = s.control_rate_hz * 1e-3;
-    lim.dt_s = static_cast<S>(s.dt_s());
-    lim.hold_ramp_s = static_cast<S>(s.hold_ramp_ms * 1e-3);
-    lim.master_timeout_ticks = static_cast<std::uint16_t>(std::lround(s.master_timeout_ms * ticks_per_ms));
-    lim.ft_stale_ticks = static_cast<std::uint16_t>(s.ft_stale_ticks);
-    lim.ft_frozen_ticks = static_cast<std::uint16_t>(std::lround(s.ft_frozen_ms * ticks_per_ms));
-    lim.overruns_in_row = static_cast<std::uint16_t>(s.overruns_in_row);
-    lim.contact_force_max = static_cast<S>(s.contact_force_max_N);
-    lim.contact_moment_max = static_cast<S>(s.contact_moment_max_Nm);
-    return lim;
+    return config::supervisor_limits<typename Sup::Limits, 6, 6>(board_config_of(s));
   }
 
   static hal::RuntimeOptions options(const Scenario6& s) {

@@ -12,7 +12,7 @@
 // over the coming period (quick stop: the same loop holding the position where the quick stop
 // found the joint, targets ignored; disabled: f_A = 0).
 // The F/T sensor answers each request with the contact force at the current plant state; the
-// station sends one rate command per SYNC.
+// station sends one rate command per station cycle (master.station_rate: by default every SYNC).
 #pragma once
 
 #include <cstdint>

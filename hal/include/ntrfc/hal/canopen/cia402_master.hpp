@@ -1,4 +1,5 @@
-// The CANopen master for N CiA 402 drives in cyclic synchronous position (CSP) mode, composed of
+// The CANopen master for the CiA 402 drives of one bus (up to N: the first `count` of the array) in
+// cyclic synchronous position (CSP) mode, composed of
 // one module per CANopen service, each advanced with the time from the board's clock:
 //
 //   NMT                 reset communication, start, stop (cia301.hpp's frames)
@@ -54,14 +55,26 @@ class Cia402Master {
   using SdoWrite = canopen::SdoWrite;
   static constexpr int kConfigWrites = canopen::kCspConfigWrites;
 
-  Cia402Master(CanBus& bus, const std::array<Cia402DriveConfig, N>& drives, const Cia402MasterConfig& cfg, const Clock& clock)
-      : bus_(bus), drives_(drives), cfg_(cfg), clock_(clock), heartbeats_(nodes_of(drives)), sdo_(bus), nodes_(nodes_of(drives)) {}
+  /// `count`: the drives of the array this master runs (1..N).
+  Cia402Master(CanBus& bus, const std::array<Cia402DriveConfig, N>& drives, const Cia402MasterConfig& cfg, const Clock& clock,
+               int count = N)
+      : bus_(bus),
+        drives_(drives),
+        cfg_(cfg),
+        clock_(clock),
+        count_(count < 1 ? 1 : count > N ? N : count),
+        heartbeats_(nodes_of(drives), count_),
+        sdo_(bus),
+        nodes_(nodes_of(drives)) {}
+
+  int count() const { return count_; }
+  CanBus& bus() { return bus_; }
 
   /// Starts the bring-up; poll() carries it on. Ends in kConfigured or kFault.
   void start() {
     phase_ = MasterPhase::kWaitBootUp;
     fault_ = MasterFault::kNone;
-    for (auto& d : st_) d = canopen::Drive402{};
+    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)] = canopen::Drive402{};
     heartbeats_.forget_boot_ups();
     since_us_ = now_us();
     bus_.send(cia301::nmt(cia301::NmtCommand::kResetCommunication, 0));
@@ -71,7 +84,7 @@ class Cia402Master {
   /// position first, so enabling moves nothing. Ends in kEnabled or kFault.
   bool enable() {
     if (phase_ != MasterPhase::kConfigured) return false;
-    for (auto& d : st_) d.target_counts = d.position_counts;
+    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].target_counts = st_[static_cast<std::size_t>(i)].position_counts;
     phase_ = MasterPhase::kEnabling;
     since_us_ = now_us();
     return true;
@@ -99,13 +112,13 @@ class Cia402Master {
     fault_ = MasterFault::kNone;
     fault_drive_ = -1;
     since_us_ = now_us();
-    for (auto& d : st_) d.begin_reset();
+    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].begin_reset();
     return true;
   }
 
   /// Per-tick target positions (rad), used from the next poll() while enabled.
   void set_targets(const std::array<double, N>& theta_rad) {
-    for (int i = 0; i < N; ++i) st_[static_cast<std::size_t>(i)].target_counts = to_counts(i, theta_rad[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].target_counts = to_counts(i, theta_rad[static_cast<std::size_t>(i)]);
   }
 
   /// One tick: receive() then transmit().
@@ -159,7 +172,7 @@ class Cia402Master {
         break;
       case MasterPhase::kResetting: {
         bool all = true;
-        for (auto& d : st_) all = d.step_to_reset() && all;
+        for (int i = 0; i < count_; ++i) all = st_[static_cast<std::size_t>(i)].step_to_reset() && all;
         if (all) {
           phase_ = MasterPhase::kConfigured;
           held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
@@ -171,7 +184,8 @@ class Cia402Master {
       }
       case MasterPhase::kEnabling: {
         bool all = true;
-        for (auto& d : st_) {
+        for (int i = 0; i < count_; ++i) {
+          canopen::Drive402& d = st_[static_cast<std::size_t>(i)];
           all = all && d.enabled();
           d.step_to_enable();
         }
@@ -271,11 +285,11 @@ class Cia402Master {
     std::array<SdoWrite, kConfigWrites> w;
     if (++cur_write_ == config_writes(cur_drive_, w)) {
       cur_write_ = 0;
-      if (++cur_drive_ == N) {
+      if (++cur_drive_ == count_) {
         bus_.send(cia301::nmt(cia301::NmtCommand::kStart, 0));
         phase_ = MasterPhase::kConfigured;
         held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
-        for (auto& d : st_) d.controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+        for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
         heartbeats_.watch_from(now);  // heartbeats are watched from here on
         return;
       }
@@ -292,37 +306,38 @@ class Cia402Master {
   }
 
   void cyclic(std::uint16_t cw) {
-    for (auto& d : st_) d.controlword = cw;
+    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].controlword = cw;
     cyclic_per_drive();
   }
 
   void cyclic_per_drive() {
     std::array<std::uint16_t, N> cws{};
     std::array<std::int32_t, N> targets{};
-    for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    for (std::size_t i = 0; i < static_cast<std::size_t>(count_); ++i) {
       // Until enabled, hold the target on the actual position so that enabling moves nothing.
       if (phase_ != MasterPhase::kEnabled) st_[i].target_counts = st_[i].position_counts;
       cws[i] = st_[i].controlword;
       targets[i] = st_[i].target_counts;
     }
-    canopen::send_cyclic<N>(bus_, nodes_, cws, targets);
+    canopen::send_cyclic<N>(bus_, nodes_, cws, targets, count_);
   }
 
   void command_all(std::uint16_t cw) {
     std::array<std::uint16_t, N> cws{};
     std::array<std::int32_t, N> targets{};
-    for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    for (std::size_t i = 0; i < static_cast<std::size_t>(count_); ++i) {
       st_[i].controlword = cw;
       cws[i] = cw;
       targets[i] = st_[i].position_counts;
     }
-    canopen::send_cyclic<N>(bus_, nodes_, cws, targets);
+    canopen::send_cyclic<N>(bus_, nodes_, cws, targets, count_);
   }
 
   CanBus& bus_;
   std::array<Cia402DriveConfig, N> drives_;
   Cia402MasterConfig cfg_;
   const Clock& clock_;
+  int count_;
   canopen::HeartbeatConsumer<N> heartbeats_;
   canopen::SdoClient sdo_;
   std::array<std::uint8_t, N> nodes_;

@@ -1,4 +1,4 @@
-// CANopen heartbeat consumer (CiA 301 §7.2.8.3.2.3) for N nodes: every heartbeat (and the
+// CANopen heartbeat consumer (CiA 301 §7.2.8.3.2.3) for up to N nodes (the first `count`): every heartbeat (and the
 // boot-up message, a heartbeat with state 0) marks its node alive at the time it was read; a node
 // silent for longer than the timeout is lost. Time in microseconds from the board's clock.
 #pragma once
@@ -13,7 +13,8 @@ namespace ntrfc::hal::canopen {
 template <int N>
 class HeartbeatConsumer {
  public:
-  explicit HeartbeatConsumer(const std::array<std::uint8_t, N>& nodes) : nodes_(nodes) {}
+  explicit HeartbeatConsumer(const std::array<std::uint8_t, N>& nodes, int count = N)
+      : nodes_(nodes), count_(count < 0 ? 0 : count > N ? N : count) {}
 
   /// A heartbeat or boot-up of one of the nodes: recorded, true. Anything else: false.
   bool on_frame(const CanFrame& f, std::uint64_t now_us) {
@@ -29,26 +30,27 @@ class HeartbeatConsumer {
   /// Before an NMT reset: no node has booted since.
   void forget_boot_ups() { booted_.fill(false); }
   bool all_booted() const {
-    for (bool b : booted_)
-      if (!b) return false;
+    for (int i = 0; i < count_; ++i)
+      if (!booted_[static_cast<std::size_t>(i)]) return false;
     return true;
   }
   /// Heartbeats are watched from now on (every node counts as just heard).
   void watch_from(std::uint64_t now_us) { last_us_.fill(now_us); }
   /// The first node silent for more than timeout_us, or -1.
   int lost(std::uint64_t now_us, std::uint32_t timeout_us) const {
-    for (int i = 0; i < N; ++i)
+    for (int i = 0; i < count_; ++i)
       if (now_us - last_us_[static_cast<std::size_t>(i)] > timeout_us) return i;
     return -1;
   }
   int index_of(std::uint8_t node) const {
-    for (int i = 0; i < N; ++i)
+    for (int i = 0; i < count_; ++i)
       if (nodes_[static_cast<std::size_t>(i)] == node) return i;
     return -1;
   }
 
  private:
   std::array<std::uint8_t, N> nodes_;
+  int count_;
   std::array<std::uint64_t, N> last_us_{};
   std::array<bool, N> booted_{};
 };
