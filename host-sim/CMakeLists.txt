@@ -47,7 +47,15 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY})
   target_compile_options(ntrfc_sim6 PRIVATE -Wall -Wextra -Wshadow)
 
+  # The 6-dof laboratory behind CAN (Station6) and ntrfc-board's BoardArm against it (CanLab6).
+  add_library(ntrfc_station6 STATIC
+    src/station_6dof.cpp
+    src/can_lab_6dof.cpp
+    src/run_6dof_can.cpp)
+  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board)
+  target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
+
   add_executable(ntrfc-6dof src/main_6dof.cpp)
-  target_link_libraries(ntrfc-6dof PRIVATE ntrfc_sim6)
+  target_link_libraries(ntrfc-6dof PRIVATE ntrfc_station6)
   target_compile_options(ntrfc-6dof PRIVATE -Wall -Wextra -Wshadow)
 endif()

@@ -35,7 +35,8 @@ hal::RuntimeOptions runtime_options(const BoardConfig& c) {
   hal::RuntimeOptions o;
   o.reflect = c.master_reflect;
   o.wait_for_reset = c.master_station_control;
-  o.device_tare = c.ft_tare;
+  o.device_tare = c.ft_tare && c.ft_tare_ticks == 0;
+  o.controller_tare_ticks = static_cast<std::uint16_t>(c.ft_tare ? c.ft_tare_ticks : 0);
   o.stop_hold_ticks = static_cast<std::uint32_t>(c.ticks(20));
   o.fault_hold_ticks = static_cast<std::uint32_t>(c.ticks(50));
   o.run_ticks = c.duration_s > 0 ? static_cast<std::uint64_t>(std::ceil(c.duration_s * c.control_rate_hz - 1e-9)) : 0;

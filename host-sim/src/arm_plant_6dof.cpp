@@ -149,6 +149,8 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   c.ft_stale_ticks = s.ft_stale_ticks;
   c.ft_frozen_ms = static_cast<int>(std::lround(s.ft_frozen_ms));
   c.ft_range = s.ft_range_N;
+  c.ft_tare = s.tare;
+  c.ft_tare_ticks = s.tare ? 200 : 0;  // the controller averages 200 readings at the start
   c.ft_range_torque = s.ft_range_Nm;
   c.following_error_max = s.sup_following_error_deg * 3.14159265358979323846 / 180.0;
   c.overruns_in_row = s.overruns_in_row;

@@ -5,6 +5,10 @@
 //   ntrfc-6dof run SCENARIO [--json] [--csv FILE] [--mjcf FILE] [--section.field=value ...]
 //   ntrfc-6dof paper --scenarios DIR --out DIR    the paper's section 4: every run, a table, CSVs
 //
+// --can BOARD_CONFIG (run and paper): through CAN instead of in-process: ntrfc-board's BoardArm
+// against Station6 on in-process buses laid out as the board config says (its buses, nodes and
+// identifiers; the scenario gives everything else).
+//
 // --csv writes one row per control tick (the columns of tools/plot_6dof.py); --mjcf writes the
 // generated MuJoCo model. Exit status: 0 done, 2 bad input (one line on stderr naming the file,
 // the field and the reason; nothing written), 1 an output could not be written, 3 the run
@@ -17,6 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/config/cli.hpp"
 #include "ntrfc/sim/arm_plant_6dof.hpp"
 #include "ntrfc/sim/report_io.hpp"
@@ -90,6 +95,7 @@ json summary_json(const Scenario6& s, const Summary6& r) {
   o["worst_following_error_deg"] = num(r.worst_following_error_rad * kDeg);
   o["wall_s"] = num(r.wall_s);
   o["real_time_factor"] = num(r.real_time_factor);
+  if (r.bring_up_ticks > 0) o["bring_up_ticks"] = r.bring_up_ticks;
   return o;
 }
 
@@ -145,7 +151,8 @@ std::string trace_csv(const Trace6& t) {
 }
 
 // The paper's section 4: each run with its CSV in `out`, one table on stdout.
-int paper(const std::string& dir, const std::string& out, const std::vector<std::string>& common) {
+int paper(const std::string& dir, const std::string& out, const std::vector<std::string>& common,
+          const ntrfc::config::BoardConfig* layout) {
   struct Run {
     const char* file;
     const char* csv;
@@ -162,6 +169,11 @@ int paper(const std::string& dir, const std::string& out, const std::vector<std:
       {"6dof_singularity.toml", "6dof_singularity", {}, "free flight through the wrist singularity"},
   };
   const double paper_lbf[2][3] = {{-12, 24, 18}, {0, 0, 16.9}};
+  if (layout) {
+    std::printf("through CAN (%s):", layout->source.c_str());
+    for (const auto& b : ntrfc::config::bus_loads(*layout)) std::printf(" %s %.1f%%", b.name.c_str(), 100 * b.load);
+    std::printf("\n");
+  }
   std::printf("%-58s %-5s %9s %11s %11s %8s %7s\n", "run", "axis", "paper", "v_C/K_F", "measured", "error", "RT x");
   int status = 0;
   for (size_t i = 0; i < sizeof runs / sizeof runs[0]; ++i) {
@@ -174,7 +186,7 @@ int paper(const std::string& dir, const std::string& out, const std::vector<std:
       return kExitBadInput;
     }
     Trace6 t;
-    const Summary6 m = run_6dof(l.scenario, &t);
+    const Summary6 m = layout ? run_6dof_can(l.scenario, *layout, &t) : run_6dof(l.scenario, &t);
     if (!m.error.empty()) {
       std::fprintf(stderr, "%s: %s\n", l.scenario.source.c_str(), m.error.c_str());
       return kExitRunFailed;
@@ -220,7 +232,7 @@ int main(int argc, char** argv) {
   ntrfc::config::CommandLine cli("ntrfc-6dof", "ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL");
   cli.at_most_one_subcommand();
   bool help_config = false, json_out = false;
-  std::string scenario, csv, mjcf, dir, out, arm;
+  std::string scenario, csv, mjcf, dir, out, arm, can;
   cli.program().flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
   auto& run = cli.subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
   run.option("scenario", scenario, "the scenario file (TOML)").required()
@@ -228,12 +240,14 @@ int main(int argc, char** argv) {
       .option("--csv", csv, "write a row per control tick here (the columns of tools/plot_6dof.py)")
       .option("--mjcf", mjcf, "write the generated MuJoCo model here")
       .option("--arm", arm, "the arm (arm.model): merlin_mr6500, puma560")
+      .option("--can", can, "through CAN: a board config giving the bus layout (board/merlin-linux/config/merlin_3bus.toml)")
       .allow_extras()
       .footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
   auto& paper_cmd = cli.subcommand("paper", "the paper's section 4: every run, a table, CSVs");
   paper_cmd.option("--scenarios", dir, "the folder of the 6dof_*.toml scenarios").required()
       .option("--out", out, "where the CSVs go").required()
-      .option("--arm", arm, "run every scenario on this arm (arm.model)");
+      .option("--arm", arm, "run every scenario on this arm (arm.model)")
+      .option("--can", can, "through CAN: a board config giving the bus layout (board/merlin-linux/config/merlin_3bus.toml)");
   const int rc = cli.parse(argc, argv);
   if (rc >= 0) return rc == 0 ? 0 : kExitBadInput;
   if (help_config) {
@@ -242,7 +256,17 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> overrides;
   if (!arm.empty()) overrides.push_back("arm.model=\"" + arm + "\"");
-  if (paper_cmd.parsed()) return paper(dir, out, overrides);
+  ntrfc::config::BoardConfig layout;
+  if (!can.empty()) {
+    const ntrfc::config::BoardConfigLoad bl = ntrfc::config::load_board_config(can);
+    if (!bl.ok) {
+      std::fprintf(stderr, "%s\n", bl.error.c_str());
+      return kExitBadInput;
+    }
+    layout = bl.config;
+  }
+  const ntrfc::config::BoardConfig* through_can = can.empty() ? nullptr : &layout;
+  if (paper_cmd.parsed()) return paper(dir, out, overrides, through_can);
   if (!run.parsed()) return bad_input("a command is needed: run or paper");
   const std::string why = ntrfc::config::take_overrides(run.remaining(), overrides);
   if (!why.empty()) return bad_input(why);
@@ -260,7 +284,7 @@ int main(int argc, char** argv) {
     }
   }
   Trace6 trace;
-  const Summary6 r = run_6dof(s, csv.empty() ? nullptr : &trace);
+  const Summary6 r = through_can ? run_6dof_can(s, layout, csv.empty() ? nullptr : &trace) : run_6dof(s, csv.empty() ? nullptr : &trace);
   if (!csv.empty()) {
     const std::string err = write_file_atomic(csv, trace_csv(trace));
     if (!err.empty()) {

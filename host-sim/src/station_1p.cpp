@@ -91,8 +91,8 @@ void Station1P::send_command() {
   const double rate = scenario_.op.at(t_s());
   if (board_.master_axis < 3) lin[board_.master_axis] = rate;
   else ang[board_.master_axis - 3] = rate;
-  buses_.master.send(hal::master_link::encode3(board_.master_base_id, lin, hal::master_link::kRateLsb, seq_));
-  buses_.master.send(hal::master_link::encode3(board_.master_base_id + 1, ang, hal::master_link::kRateLsb, seq_));
+  buses_.master.send(hal::master_link::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
+  buses_.master.send(hal::master_link::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
   ++seq_;
   ++seq_count_;
 }

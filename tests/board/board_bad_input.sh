@@ -28,5 +28,5 @@ expect 2 "ntrfc-board: a board config is needed (ntrfc-board --help for usage)" 
 expect 2 "ntrfc-board: --verbose: unknown option" -- "$board" "$config" --verbose
 expect 2 "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got -1)" -- "$sim" --board "$config" --scenario "$scenario" --idle-timeout -1
 expect 2 "ntrfc-sim: $config: " -- "$sim" --board "$config" --scenario "$config"
-expect 1 "servo amplifiers socket: nocan7: " -- "$board" "$config" --bus[0].interface=nocan7 --log.candump="$work/bus.log"
+expect 1 "servo amplifiers on can0 socket: nocan7: " -- "$board" "$config" --bus[0].interface=nocan7 --log.candump="$work/bus.log"
 exit $((fails > 0))

@@ -157,7 +157,6 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
   };
   const Case cases[] = {
       {"board.model=\"puma\"", "board.model: must be \"1p\", \"merlin_mr6500\" or \"puma560\" (got \"puma\")"},
-      {"board.model=\"puma560\"", "board.model: the Linux board runs the 1p model so far"},
       {"board.control_rate=0", "board.control_rate: must be in [10, 10000]"},
       {"board.control_rate=300", "board.control_rate: must give a whole number of milliseconds"},
       {"ntrfc.k_F=0.01", "ntrfc.k_F: must be in [-1000, 0]"},

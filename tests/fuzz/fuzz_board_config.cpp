@@ -20,9 +20,10 @@ namespace {
 using ntrfc::config::BoardConfig;
 
 void check_config(const BoardConfig& c) {
-  FUZZ_CHECK(std::string(c.model_name()) == "1p");
+  FUZZ_CHECK(c.model >= 0 && c.model < static_cast<int>(ntrfc::config::board_models().size()));
+  FUZZ_CHECK(static_cast<int>(c.joints.size()) == c.joint_count());
   FUZZ_CHECK(std::isfinite(c.control_rate_hz) && c.control_rate_hz >= 10 && c.control_rate_hz <= 10000);
-  FUZZ_CHECK(1000.0 / c.control_rate_hz == std::floor(1000.0 / c.control_rate_hz));
+  FUZZ_CHECK(std::fabs(1000.0 / c.control_rate_hz - std::round(1000.0 / c.control_rate_hz)) <= 1e-6 * 1000.0 / c.control_rate_hz);
   FUZZ_CHECK(std::isfinite(c.duration_s) && c.duration_s >= 0);
   FUZZ_CHECK(c.rt_priority >= 1 && c.rt_priority <= 99);
   FUZZ_CHECK(!c.buses.empty());

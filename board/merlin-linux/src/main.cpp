@@ -2,23 +2,28 @@
 //
 //   ntrfc-board CONFIG [--json] [--section.field=value ...]
 //
-// Loads the board config, opens one raw CAN socket per device (servo amplifiers, F/T sensor,
-// master link; each filtered to its identifiers) and one more for the bus log, brings the bus up
-// (NMT, SDO configuration, F/T calibration, enable with target = actual) and runs the control
+// Loads the board config (board.model: the 1P device or an arm of the registry), opens one raw
+// CAN socket per device and bus (the amplifiers' on every bus that has drives, the F/T sensor's,
+// the master link's; each on its bus's interface, filtered to its identifiers), brings the buses
+// up (NMT, SDO configuration, F/T calibration, enable with target = actual) and runs the control
 // loop at board.control_rate with SCHED_FIFO, mlockall and clock_nanosleep(TIMER_ABSTIME); it
-// says so, and goes on, when it lacks the privileges. Deadline overruns are counted. SIGINT or
-// SIGTERM (or board.duration) shut down safely: quick stop, disable, NMT stop.
+// says so, and goes on, when it lacks the privileges. Deadline overruns are counted; the wake-up
+// latency (deadline -> tick start) and the tick's duration are summarised as min/p50/p99/p99.9/max.
+// SIGINT or SIGTERM (or board.duration) shut down safely: quick stop, disable, NMT stop.
 // Exit status: 0 after a clean stop, 1 after a fault or a runtime failure, 2 for bad input.
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,6 +71,46 @@ nlohmann::ordered_json bus_loads_json(const std::vector<ntrfc::config::BusLoad>&
   return a;
 }
 
+/// Samples of a duration (ns), kept in a fixed buffer sized before the loop; percentiles at the end.
+class LatencyLog {
+ public:
+  explicit LatencyLog(std::size_t capacity) : v_(capacity) {}
+  void add(std::int64_t ns) {
+    if (n_ < v_.size()) v_[n_++] = ns;  // the first `capacity` ticks (the buffer is not grown in the loop)
+  }
+  nlohmann::ordered_json summary_us() {
+    nlohmann::ordered_json o;
+    if (n_ == 0) return o;
+    std::sort(v_.begin(), v_.begin() + static_cast<std::ptrdiff_t>(n_));
+    auto at = [&](double q) { return v_[std::min(n_ - 1, static_cast<std::size_t>(q * static_cast<double>(n_ - 1) + 0.5))] * 1e-3; };
+    o["samples"] = n_;
+    o["min"] = at(0);
+    o["p50"] = at(0.5);
+    o["p99"] = at(0.99);
+    o["p99_9"] = at(0.999);
+    o["max"] = at(1);
+    return o;
+  }
+
+ private:
+  std::vector<std::int64_t> v_;
+  std::size_t n_ = 0;
+};
+
+std::string latency_text(nlohmann::ordered_json o) {
+  if (o.empty()) return "-";
+  char b[160];
+  std::snprintf(b, sizeof b, "min %.1f, p50 %.1f, p99 %.1f, p99.9 %.1f, max %.1f us", o["min"].get<double>(), o["p50"].get<double>(),
+                o["p99"].get<double>(), o["p99_9"].get<double>(), o["max"].get<double>());
+  return b;
+}
+
+nlohmann::ordered_json vec_json(const Eigen::Matrix<double, Eigen::Dynamic, 1>& v) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(std::isfinite(v(i)) ? nlohmann::ordered_json(v(i)) : nlohmann::ordered_json(nullptr));
+  return a;
+}
+
 timespec to_timespec(std::int64_t ns) {
   timespec t{};
   t.tv_sec = static_cast<time_t>(ns / 1000000000LL);
@@ -73,11 +118,109 @@ timespec to_timespec(std::int64_t ns) {
   return t;
 }
 
+
+/// The control loop for one model of board: its ticks on the deadlines, the latency log, the summary.
+template <class Board>
+int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses, bool fifo, bool json_out,
+              const std::vector<ntrfc::config::BusLoad>& loads, ntrfc::board::BusLogger& logger, const ntrfc::hal::FrameLog& frame_log,
+              bool logging) {
+  using namespace ntrfc;
+  using json = nlohmann::ordered_json;
+  Board b(cfg, buses, g_clock);
+
+  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
+  std::int64_t deadline = now_ns();
+  std::uint64_t overruns = 0, resyncs = 0;
+  std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
+  bool last_overran = false;
+  const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
+  // Latency samples for the summary: up to an hour of ticks, allocated here, before the loop.
+  const double planned = cfg.duration_s > 0 ? cfg.duration_s * cfg.control_rate_hz + 10 : 3600 * cfg.control_rate_hz;
+  const std::size_t samples = static_cast<std::size_t>(std::min(planned, 3600 * cfg.control_rate_hz));
+  LatencyLog wake_log(samples), tick_log(samples);
+  for (std::uint64_t k = 0; k < max_ticks && !b.done(); ++k) {
+    deadline += period_ns;
+    const timespec ts = to_timespec(deadline);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t woke = now_ns();
+    if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
+    wake_log.add(woke - deadline);
+    if (g_stop) b.request_stop();
+    b.tick(last_overran);
+    const std::int64_t end = now_ns();
+    if (end - woke > max_tick_ns) max_tick_ns = end - woke;
+    tick_log.add(end - woke);
+    last_overran = end > deadline + period_ns;
+    if (last_overran) {
+      ++overruns;
+      // Far behind (stopped in a debugger, a long preemption): start again from now rather than
+      // run a burst of late ticks.
+      if (end > deadline + 10 * period_ns) {
+        deadline = end;
+        ++resyncs;
+      }
+    }
+  }
+  logger.stop();
+  const std::uint64_t logged = logger.written(), log_dropped = frame_log.dropped();
+
+  const json wake_us = wake_log.summary_us(), tick_us = tick_log.summary_us();
+  const double expected = b.xdot_C() / b.k_F();
+  const double mean_f = b.mean_F_M(500);
+  // Every axis: the mean F_M over the last 500 steps and what xdot_C / K_F says (0 where K_F is).
+  const auto mean_all = b.mean_F_M_all(500);
+  Eigen::Matrix<double, Eigen::Dynamic, 1> F_mean(mean_all.size()), F_expect(mean_all.size()), xdot(mean_all.size());
+  for (int a = 0; a < mean_all.size(); ++a) {
+    F_mean(a) = mean_all(a);
+    xdot(a) = b.xdot_C(a);
+    F_expect(a) = b.k_F(a) != 0 ? b.xdot_C(a) / b.k_F(a) : 0.0;
+  }
+  if (json_out) {
+    const json o{{"phase", hal::to_string(b.phase())},
+                 {"fault", b.fault_reason()},
+                 {"ticks", b.ticks()},
+                 {"running_ticks", b.running_ticks()},
+                 {"held_steps", b.held_steps()},
+                 {"overruns", overruns},
+                 {"resyncs", resyncs},
+                 {"max_wake_late_us", max_wake_late_ns * 1e-3},
+                 {"max_tick_us", max_tick_ns * 1e-3},
+                 {"sched_fifo", fifo},
+                 {"model", cfg.model_name()},
+                 {"wake_latency_us", wake_us},
+                 {"tick_us", tick_us},
+                 {"xdot_C", Board::kCart == 1 ? json(b.xdot_C()) : vec_json(xdot)},
+                 {"k_F", b.k_F()},
+                 {"F_M_mean_last_500", Board::kCart == 1 ? (std::isfinite(mean_f) ? json(mean_f) : json(nullptr)) : vec_json(F_mean)},
+                 {"F_expected", Board::kCart == 1 ? json(expected) : vec_json(F_expect)},
+                 {"bus_loads", bus_loads_json(loads)},
+                 {"frames_logged", logged},
+                 {"frames_log_dropped", log_dropped},
+                 {"supervisor", to_string(b.supervisor().state())},
+                 {"supervisor_reason", to_string(b.supervisor().last_reason())},
+                 {"supervisor_transitions", b.supervisor().transitions()}};
+    std::printf("%s\n", o.dump().c_str());
+  } else {
+    std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
+                hal::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
+                static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
+                static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
+    std::printf("ntrfc-board: wake-up latency %s\nntrfc-board: tick %s\n", latency_text(wake_us).c_str(), latency_text(tick_us).c_str());
+    for (int a = 0; a < mean_all.size(); ++a)
+      if (F_expect(a) != 0 || Board::kCart == 1)
+        std::printf("ntrfc-board: axis %d: F_M %.4f over the last 500 steps that ran; xdot_C / K_F = %.4f\n", a, F_mean(a), F_expect(a));
+    if (logging)
+      std::printf("ntrfc-board: bus log: %llu frames written, %llu dropped\n", static_cast<unsigned long long>(logged),
+                  static_cast<unsigned long long>(log_dropped));
+  }
+  return b.phase() == board::BoardPhase::kStopped ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace ntrfc;
-  using json = nlohmann::ordered_json;
   std::string config_path;
   bool json_out = false, help_config = false;
   config::CommandLine cli("ntrfc-board", "ntrfc-board: the NTRFC controller on an embedded Linux board with SocketCAN");
@@ -108,27 +251,33 @@ int main(int argc, char** argv) {
   }
   const config::BoardConfig& cfg = load.config;
 
-  // One socket per device, on its bus's interface, each filtered to its identifiers.
-  hal::SocketCanBus amps_bus, ft_bus, master_bus;
+  // One socket per device and bus, on the bus's interface, each filtered to its identifiers: the
+  // amplifiers' on every bus that has drives (one CANopen master and SYNC each), the F/T sensor's,
+  // the master link's.
+  const std::vector<config::BusLoad> loads = config::bus_loads(cfg);
+  std::array<hal::SocketCanBus, board::kMaxBuses> amps_bus;
+  hal::SocketCanBus ft_bus, master_bus;
   struct Open {
     hal::SocketCanBus* bus;
     int bus_index;
     board::DeviceFilters filters;
-    const char* what;
+    std::string what;
   };
-  Open opens[] = {{&amps_bus, cfg.joint_bus(0), board::amp_filters(cfg, cfg.joint_bus(0)), "servo amplifiers"},
-                  {&ft_bus, cfg.ft_bus_index(), board::ft_filters(cfg), "F/T sensor"},
-                  {&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"}};
+  std::vector<Open> opens;
+  for (int bi = 0; bi < static_cast<int>(cfg.buses.size()) && bi < board::kMaxBuses; ++bi)
+    if (loads[static_cast<std::size_t>(bi)].drives > 0)
+      opens.push_back({&amps_bus[static_cast<std::size_t>(bi)], bi, board::amp_filters(cfg, bi), "servo amplifiers on " + cfg.buses[static_cast<std::size_t>(bi)].name});
+  opens.push_back({&ft_bus, cfg.ft_bus_index(), board::ft_filters(cfg), "F/T sensor"});
+  opens.push_back({&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"});
   for (auto& o : opens) {
     const config::BusConfig& bus = cfg.buses[static_cast<std::size_t>(o.bus_index)];
     const std::string err = o.bus->open(bus.interface, bus.rcvbuf_bytes);
     if (!err.empty()) {
-      std::fprintf(stderr, "ntrfc-board: %s socket: %s\n", o.what, err.c_str());
+      std::fprintf(stderr, "ntrfc-board: %s socket: %s\n", o.what.c_str(), err.c_str());
       return 1;
     }
     o.bus->set_filters(o.filters.f.data(), o.filters.n);
   }
-  const std::vector<config::BusLoad> loads = config::bus_loads(cfg);
   for (const config::BusLoad& l : loads) std::fprintf(stderr, "ntrfc-board: bus %s\n", l.summary().c_str());
   // The bus log: every frame the devices send and receive goes into a lock-free ring, which a
   // thread of normal priority writes to the files (started before the loop takes SCHED_FIFO, so
@@ -136,11 +285,12 @@ int main(int argc, char** argv) {
   const bool logging = !cfg.log_pcap.empty() || !cfg.log_candump.empty();
   static hal::FrameLog frame_log;
   board::BusLogger logger(frame_log);
-  auto log_bus = [&](hal::SocketCanBus& b, int index) {
-    return hal::LoggingCanBus(b, frame_log, g_wall_clock, static_cast<std::uint8_t>(index));
+  std::vector<std::unique_ptr<hal::LoggingCanBus>> log_wrappers;  // set up once, before the loop
+  auto device = [&](hal::SocketCanBus& b, int index) -> hal::CanBus* {
+    if (!logging) return &b;
+    log_wrappers.push_back(std::make_unique<hal::LoggingCanBus>(b, frame_log, g_wall_clock, static_cast<std::uint8_t>(index)));
+    return log_wrappers.back().get();
   };
-  hal::LoggingCanBus amps_log = log_bus(amps_bus, opens[0].bus_index), ft_log = log_bus(ft_bus, opens[1].bus_index),
-                     master_log = log_bus(master_bus, opens[2].bus_index);
   if (logging) {
     std::vector<std::string> ifaces, names;
     for (const config::BusConfig& b : cfg.buses) {
@@ -154,9 +304,11 @@ int main(int argc, char** argv) {
     }
     logger.start();
   }
-  hal::CanBus& amps_dev = logging ? static_cast<hal::CanBus&>(amps_log) : amps_bus;
-  hal::CanBus& ft_dev = logging ? static_cast<hal::CanBus&>(ft_log) : ft_bus;
-  hal::CanBus& master_dev = logging ? static_cast<hal::CanBus&>(master_log) : master_bus;
+  std::array<hal::CanBus*, board::kMaxBuses> amps_dev{};
+  for (const Open& o : opens)
+    if (o.bus != &ft_bus && o.bus != &master_bus) amps_dev[static_cast<std::size_t>(o.bus_index)] = device(*o.bus, o.bus_index);
+  hal::CanBus* ft_dev = device(ft_bus, cfg.ft_bus_index());
+  hal::CanBus* master_dev = device(master_bus, cfg.master_bus_index());
 
   // Real-time set-up: each step says what it could not do, and the board goes on.
   if (cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -173,74 +325,18 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  board::Board1P b(cfg, {amps_dev, ft_dev, master_dev}, g_clock);
-  std::fprintf(stderr, "ntrfc-board: %s on %zu bus%s at %.0f Hz (%s)\n", cfg.source.c_str(), cfg.buses.size(),
+  std::fprintf(stderr, "ntrfc-board: %s: %s on %zu bus%s at %g Hz (%s)\n", cfg.source.c_str(), cfg.model_name(), cfg.buses.size(),
                cfg.buses.size() == 1 ? "" : "es", cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
-
-  const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
-  std::int64_t deadline = now_ns();
-  std::uint64_t overruns = 0, resyncs = 0;
-  std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
-  bool last_overran = false;
-  const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
-  for (std::uint64_t k = 0; k < max_ticks && !b.done(); ++k) {
-    deadline += period_ns;
-    const timespec ts = to_timespec(deadline);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    }
-    const std::int64_t woke = now_ns();
-    if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
-    if (g_stop) b.request_stop();
-    b.tick(last_overran);
-    const std::int64_t end = now_ns();
-    if (end - woke > max_tick_ns) max_tick_ns = end - woke;
-    last_overran = end > deadline + period_ns;
-    if (last_overran) {
-      ++overruns;
-      // Far behind (stopped in a debugger, a long preemption): start again from now rather than
-      // run a burst of late ticks.
-      if (end > deadline + 10 * period_ns) {
-        deadline = end;
-        ++resyncs;
-      }
-    }
+  if (cfg.joint_count() == 1) {
+    board::Board1P::Buses buses;
+    buses.amps = amps_dev;
+    buses.ft = ft_dev;
+    buses.master = master_dev;
+    return run_board<board::Board1P>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
   }
-  logger.stop();
-  const std::uint64_t logged = logger.written(), log_dropped = frame_log.dropped();
-
-  const double expected = b.xdot_C() / b.k_F();
-  const double mean_f = b.mean_F_M(500);
-  if (json_out) {
-    const json o{{"phase", hal::to_string(b.phase())},
-                 {"fault", b.fault_reason()},
-                 {"ticks", b.ticks()},
-                 {"running_ticks", b.running_ticks()},
-                 {"held_steps", b.held_steps()},
-                 {"overruns", overruns},
-                 {"resyncs", resyncs},
-                 {"max_wake_late_us", max_wake_late_ns * 1e-3},
-                 {"max_tick_us", max_tick_ns * 1e-3},
-                 {"sched_fifo", fifo},
-                 {"xdot_C", b.xdot_C()},
-                 {"k_F", b.k_F()},
-                 {"F_M_mean_last_500", std::isfinite(mean_f) ? json(mean_f) : json(nullptr)},
-                 {"F_expected", expected},
-                 {"bus_loads", bus_loads_json(loads)},
-                 {"frames_logged", logged},
-                 {"frames_log_dropped", log_dropped},
-                 {"supervisor", to_string(b.supervisor().state())},
-                 {"supervisor_reason", to_string(b.supervisor().last_reason())},
-                 {"supervisor_transitions", b.supervisor().transitions()}};
-    std::printf("%s\n", o.dump().c_str());
-  } else {
-    std::printf("ntrfc-board: %s%s%s after %llu ticks (%llu running, %llu overruns, worst wake-up %.0f us, worst tick %.0f us)\n",
-                hal::to_string(b.phase()), b.fault_reason().empty() ? "" : ": ", b.fault_reason().c_str(),
-                static_cast<unsigned long long>(b.ticks()), static_cast<unsigned long long>(b.running_ticks()),
-                static_cast<unsigned long long>(overruns), max_wake_late_ns * 1e-3, max_tick_ns * 1e-3);
-    std::printf("ntrfc-board: F_M %.4f N over the last 500 steps that ran; xdot_C / K_F = %.4f N\n", mean_f, expected);
-    if (logging)
-      std::printf("ntrfc-board: bus log: %llu frames written, %llu dropped\n", static_cast<unsigned long long>(logged),
-                  static_cast<unsigned long long>(log_dropped));
-  }
-  return b.phase() == board::BoardPhase::kStopped ? 0 : 1;
+  board::BoardArm::Buses buses;
+  buses.amps = amps_dev;
+  buses.ft = ft_dev;
+  buses.master = master_dev;
+  return run_board<board::BoardArm>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
 }

@@ -92,7 +92,7 @@ Schema<JointConfig> joint_schema() {
   s.integer("", "direction", &JointConfig::direction, -1, 1, "", "1, or -1 when the encoder counts against the joint's + direction")
       .default_note = arms;
   s.integer("", "zero_counts", &JointConfig::zero_counts, -2147483647LL, 2147483647LL, "counts", "encoder reading at joint position 0")
-      .required = true;
+      .default_note = "0";
   s.number("", "min", &JointConfig::min, "rad or m", Range::closed(-1e3, 1e3), "position limit, low").default_note = arms;
   s.number("", "max", &JointConfig::max, "rad or m", Range::closed(-1e3, 1e3), "position limit, high").default_note = arms;
   s.number("", "max_rate", &JointConfig::max_rate, "rad/s or m/s", Range::closed(1e-9, 1e3), "rate limit").default_note = arms;
@@ -128,9 +128,6 @@ void BoardConfig::fill_from_arm() {
 namespace {
 
 std::string validate(const BoardConfig& c) {
-  if (c.joint_count() != 1)
-    return "board.model: the Linux board runs the 1p model so far (\"" + std::string(c.model_name()) +
-           "\": the 6-dof board over CAN is issue 13)";
   if (c.buses.empty()) return "bus: at least one [[bus]] table is needed (name, interface)";
   for (std::size_t b = 0; b < c.buses.size(); ++b) {
     const std::string sec = "bus[" + std::to_string(b) + "]";
@@ -151,8 +148,10 @@ std::string validate(const BoardConfig& c) {
     return "master.station_rate: must not exceed board.control_rate (" + fmt(c.control_rate_hz) + " Hz): the board reads one command a tick";
   if (c.heartbeat_timeout_ms <= c.heartbeat_producer_ms)
     return "servo.heartbeat_timeout_ms: must exceed servo.heartbeat_producer_ms (" + std::to_string(c.heartbeat_producer_ms) + ")";
-  if (1000.0 / c.control_rate_hz != std::floor(1000.0 / c.control_rate_hz))
-    return "board.control_rate: must give a whole number of milliseconds per period (CiA 402 interpolation period 0x60C2)";
+  const double period_ms = 1000.0 / c.control_rate_hz;
+  if (std::fabs(period_ms - std::round(period_ms)) > 1e-6 * period_ms)
+    return "board.control_rate: must give a whole number of milliseconds per period (CiA 402 interpolation period 0x60C2; "
+           "3 ms is 333.333333333 Hz)";
   if (static_cast<int>(c.joints.size()) != c.joint_count())
     return "joint: model \"" + std::string(c.model_name()) + "\" needs " + std::to_string(c.joint_count()) +
            " [[joint]] tables (got " + std::to_string(c.joints.size()) + ")";
@@ -214,7 +213,7 @@ Schema<BoardConfig> make_schema() {
   Schema<C> s("board config");
   auto axes = [](const C& c) { return c.cart_axes(); };
   auto joints = [](const C& c) { return c.joint_count(); };
-  s.choice("board", "model", &C::model, board_models(), "the arm the board runs, from the registry (firmware/include/ntrfc/arms.hpp); the Linux board runs 1p so far").required = true;
+  s.choice("board", "model", &C::model, board_models(), "the arm the board runs, from the registry (firmware/include/ntrfc/arms.hpp)").required = true;
   s.number("board", "control_rate", &C::control_rate_hz, "Hz", Range::closed(10, 10000),
            "control rate; a whole number of ms per period (the amplifiers' interpolation period)")
       .required = true;
@@ -258,6 +257,8 @@ Schema<BoardConfig> make_schema() {
   s.integer("ft", "counts_per_torque", &C::ft_counts_per_torque, 1, 0xFFFFFFFFLL, "counts/(N m)", "ft.calibration = \"config\"");
   s.integer("ft", "stale_ticks", &C::ft_stale_ticks, 1, 1000, "ticks", "no new reading for longer: stale").required = true;
   s.flag("ft", "tare", &C::ft_tare, "take the first reading as the zero").required = true;
+  s.integer("ft", "tare_ticks", &C::ft_tare_ticks, 0, 10000, "ticks",
+            "with ft.tare: the controller averages this many readings at the start as the bias (0: the sensor's own tare, one reading)");
   s.text("master", "bus", &C::master_bus, "the bus the master link is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("master", "base_id", &C::master_base_id, 0, 0x7FC, "", "master link identifiers base .. +2 (+3 with station control)")
       .required = true;
@@ -265,6 +266,8 @@ Schema<BoardConfig> make_schema() {
       .required = true;
   s.integer("master", "axis", &C::master_axis, 0, 5, "", "the master axis a 1-axis model reads").required = true;
   s.flag("master", "reflect", &C::master_reflect, "send force reflection frames").required = true;
+  s.number("master", "rate_lsb", &C::master_rate_lsb, "m/s per count", Range::closed(1e-7, 1e-2),
+           "the twist command's resolution (RATE_LIN, RATE_ANG: i16 counts; range +-32767 of them)");
   s.number("master", "station_rate", &C::master_station_rate_hz, "Hz", Range::closed(0, 10000),
            "the station's cycle: RATE and CONTROL frames this often (the load check; the simulated station sends at it)")
       .default_note = "board.control_rate";

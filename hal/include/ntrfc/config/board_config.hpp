@@ -90,12 +90,14 @@ struct BoardConfig {
   std::uint32_t ft_counts_per_force = 1, ft_counts_per_torque = 1;
   int ft_stale_ticks = 2;
   bool ft_tare = true;              ///< take the first reading as the zero
+  int ft_tare_ticks = 0;            ///< > 0: the controller averages this many readings as the bias instead
 
   // [master]
   std::string master_bus;           ///< "": the first bus
   std::uint32_t master_base_id = 0x300;
   /// The station's cycle (Hz): RATE and CONTROL frames this often; 0: once a control period.
   double master_station_rate_hz = 0;
+  double master_rate_lsb = 1e-4;    ///< m/s (rad/s) per count of the twist command
   int master_timeout_ms = 20;
   int master_axis = 0;              ///< the master axis a 1-axis model reads
   bool master_reflect = true;       ///< send force reflection frames

@@ -4,6 +4,8 @@
 //   station -> board, every station cycle (>= 500 Hz):
 //     base+0 RATE_LIN  vx, vy, vz  i16 LE, 1e-4 m/s per count    seq u8   crc8
 //     base+1 RATE_ANG  wx, wy, wz  i16 LE, 1e-4 rad/s per count  seq u8   crc8   (same seq)
+//     (the count is the board config's master.rate_lsb: 1e-4 by default, +-3.2767 m/s; an arm's
+//     fine teleoperation takes 1e-5, +-0.32767 m/s, rad/s)
 //   board -> station, every control tick (force reflection, optional):
 //     base+2 REFLECT_F fx, fy, fz  i16 LE, 0.01 N per count      seq u8   crc8
 //   station -> board, every station cycle, when the board is configured for station control:
@@ -109,9 +111,10 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
  public:
   /// `control_timeout_ticks` > 0: station control (the CONTROL frames carry the emergency stop
   /// and the reset requests; silent for longer than this, the emergency stop); 0: none.
+  /// `rate_lsb`: m/s (rad/s) per count of RATE_LIN/RATE_ANG, as the station encodes them.
   MasterLinkDevice(CanBus& bus, std::uint32_t base_id, std::uint16_t timeout_ticks = 20,
-                   std::uint16_t control_timeout_ticks = 0)
-      : bus_(bus), base_(base_id), timeout_(timeout_ticks), control_timeout_(control_timeout_ticks) {}
+                   std::uint16_t control_timeout_ticks = 0, double rate_lsb = kRateLsb)
+      : bus_(bus), base_(base_id), timeout_(timeout_ticks), control_timeout_(control_timeout_ticks), rate_lsb_(rate_lsb) {}
 
   /// Outside the loop the link is drained, so that its queue stays short and its timeout current.
   Result configure() override {
@@ -129,7 +132,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
       const std::uint32_t id = f.identifier();
       double v[3];
       std::uint8_t seq;
-      if ((id == base_ || id == base_ + 1) && decode3(f, kRateLsb, v, seq)) {
+      if ((id == base_ || id == base_ + 1) && decode3(f, rate_lsb_, v, seq)) {
         const int half = id == base_ ? 0 : 1;
         for (int i = 0; i < 3; ++i) pending_[3 * half + i] = v[i];
         seq_[half] = seq;
@@ -189,6 +192,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   std::uint32_t base_;
   std::uint16_t timeout_;
   std::uint16_t control_timeout_;
+  double rate_lsb_;
   double pending_[6] = {0, 0, 0, 0, 0, 0};
   double rate_[6] = {0, 0, 0, 0, 0, 0};
   std::uint8_t seq_[2] = {0, 0};

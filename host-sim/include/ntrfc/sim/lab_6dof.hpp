@@ -92,7 +92,8 @@ class Lab6 {
   static hal::RuntimeOptions options(const Scenario6& s) {
     hal::RuntimeOptions o;
     o.wait_for_reset = true;
-    o.controller_tare_ticks = s.tare ? 200 : 0;
+    const config::BoardConfig c = board_config_of(s);
+    o.controller_tare_ticks = static_cast<std::uint16_t>(c.ft_tare ? c.ft_tare_ticks : 0);
     return o;
   }
 

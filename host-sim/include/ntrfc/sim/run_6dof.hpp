@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
 
 namespace ntrfc::sim {
@@ -59,6 +60,8 @@ struct Summary6 {
   double reflection_err_N = 0;
   Arr3 phantom_theory_N{};      ///< phantom master: the steady force with the hand's reaction
   Arr3 hand_mean_N{};           ///< phantom master: the hand's force on the stylus, mean over the steady window
+  // Through CAN (run_6dof_can): the ticks bring-up and enabling took before the first running one.
+  int bring_up_ticks = 0;
   // Speed.
   double wall_s = 0;
   double real_time_factor = 0;
@@ -66,5 +69,10 @@ struct Summary6 {
 
 /// Runs the scenario. `trace` (optional) receives every tick.
 Summary6 run_6dof(const Scenario6& s, Trace6* trace = nullptr);
+
+/// Runs the scenario through CAN: ntrfc-board's BoardArm against Station6 on in-process buses laid
+/// out as `layout` (a board config: its buses, nodes and identifiers; can_lab_6dof.hpp). The board
+/// runs in double; a float scenario is refused (Summary6::error).
+Summary6 run_6dof_can(const Scenario6& s, const config::BoardConfig& layout, Trace6* trace = nullptr);
 
 }  // namespace ntrfc::sim

@@ -1,0 +1,49 @@
+#include "ntrfc/sim/can_lab_6dof.hpp"
+
+#include <cstdio>
+
+namespace ntrfc::sim {
+
+config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig& layout, std::string& error) {
+  config::BoardConfig c = board_config_of(s);
+  error.clear();
+  if (static_cast<int>(layout.joints.size()) != 6) {
+    error = layout.source + ": board.model: a layout for the 6-dof laboratory needs six joints (\"" + layout.model_name() + "\" has " +
+            std::to_string(layout.joints.size()) + ")";
+    return c;
+  }
+  if (std::fabs(layout.control_rate_hz - s.control_rate_hz) > 1e-9 * s.control_rate_hz) {
+    char b[200];
+    std::snprintf(b, sizeof b, ": board.control_rate: %g Hz, the scenario runs at %g Hz", layout.control_rate_hz, s.control_rate_hz);
+    error = layout.source + b;
+    return c;
+  }
+  c.source = s.source + " on " + layout.source;
+  c.buses = layout.buses;
+  for (std::size_t j = 0; j < 6; ++j) {
+    c.joints[j].bus = layout.joints[j].bus;
+    c.joints[j].node = layout.joints[j].node;
+  }
+  c.heartbeat_producer_ms = layout.heartbeat_producer_ms;
+  c.heartbeat_timeout_ms = layout.heartbeat_timeout_ms;
+  c.response_timeout_ms = layout.response_timeout_ms;
+  c.velocity_window = layout.velocity_window;
+  c.ft_bus = layout.ft_bus;
+  c.ft_base_id = layout.ft_base_id;
+  c.ft_calibration_from_bus = true;
+  c.master_bus = layout.master_bus;
+  c.master_base_id = layout.master_base_id;
+  c.master_station_rate_hz = layout.master_station_rate_hz;
+  c.master_rate_lsb = layout.master_rate_lsb;
+  c.master_station_control = true;  // the laboratory's station resets a supervisor stop, as Lab6's does
+  c.master_control_timeout_ms = layout.master_control_timeout_ms;
+  c.master_reflect = true;
+  for (const config::BusLoad& l : config::bus_loads(c))
+    if (l.load > config::kMaxBusLoad) {
+      error = layout.source + ": " + l.summary() + ", above the 80% a cyclic bus may carry; largest: " + l.largest();
+      break;
+    }
+  return c;
+}
+
+}  // namespace ntrfc::sim

@@ -1,0 +1,134 @@
+#include "ntrfc/sim/station_6dof.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "ntrfc/hal/master_link.hpp"
+#include "ntrfc/sim/station_1p.hpp"
+
+namespace ntrfc::sim {
+
+hal::ati::Calibration station6_ft_calibration(const Scenario6& s) {
+  // The same cross-coupled matrix as the 1P station's; counts per unit such that the int16 gauges
+  // span the supervisor's range (ft.range_N, ft.range_Nm) with a margin: the sensor saturates
+  // (its status error bit: a sensor fault) only beyond what the supervisor already calls saturated.
+  hal::ati::Calibration c = station_ft_calibration();
+  Eigen::Matrix<double, 6, 6> C;
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k < 6; ++k) C(r, k) = static_cast<double>(c.matrix[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)]);
+  const double gain = C.inverse().cwiseAbs().rowwise().sum().maxCoeff();  // largest gauge per count of wrench
+  const double headroom = 0.8 * 32767 / gain;
+  c.counts_per_force = static_cast<std::uint32_t>(std::max(1.0, std::floor(headroom / s.ft_range_N)));
+  c.counts_per_torque = static_cast<std::uint32_t>(std::max(1.0, std::floor(headroom / s.ft_range_Nm)));
+  return c;
+}
+
+Station6::Station6(const config::BoardConfig& board, const Scenario6& scenario, Buses buses)
+    : board_(board),
+      s_(scenario),
+      buses_(buses),
+      master_(s_),
+      ft_(*buses.ft, board.ft_base_id, station6_ft_calibration(s_)) {
+  error_ = plant_.load(s_);
+  for (std::size_t j = 0; j < 6; ++j) {
+    drives_[j] = std::make_unique<Cia402DriveEmulator>(*buses.drive[j], board_.joints.at(j).node);
+    drives_[j]->set_ideal_tracking(false);  // the plant owns the position
+    counts_per_rad_[j] = board_.joints[j].counts_per_unit();
+    zero_counts_[j] = board_.joints[j].zero_counts;
+  }
+  if (!error_.empty()) return;
+  report_positions();
+  ft_.set_wrench(plant_.wrench_S_measured());
+}
+
+void Station6::report_positions() {
+  const Q6 q = plant_.q();
+  for (std::size_t j = 0; j < 6; ++j)
+    drives_[j]->set_position_counts(zero_counts_[j] + static_cast<std::int32_t>(std::lround(q(static_cast<int>(j)) * counts_per_rad_[j])));
+}
+
+void Station6::poll() {
+  ft_.poll();  // answers READ_SG with the wrench now, before this SYNC's period is simulated
+  std::uint64_t syncs = 0;
+  for (auto& d : drives_) {
+    d->poll();
+    syncs = std::max(syncs, d->syncs());  // a drive whose bus is down misses SYNCs; the others go on
+  }
+  while (syncs_seen_ < syncs) {
+    ++syncs_seen_;
+    on_sync();
+  }
+  hal::CanFrame f;
+  while (buses_.master->receive(f)) {
+    double v[3];
+    std::uint8_t seq;
+    if (f.identifier() == board_.master_base_id + 2 && hal::master_link::decode3(f, hal::master_link::kForceLsb, v, seq)) {
+      ++reflections_;
+      reflection_N_ = Vec3<double>(v[0], v[1], v[2]);
+      Cartesian<double, 6> F = Cartesian<double, 6>::Zero();
+      F.head<3>() = reflection_N_;
+      master_.write_reflection(F);
+    }
+  }
+}
+
+void Station6::on_sync() {
+  if (!error_.empty()) return;
+  bool all_enabled = true, any_quick_stop = false;
+  for (auto& d : drives_) {
+    all_enabled = all_enabled && d->operation_enabled();
+    any_quick_stop = any_quick_stop || d->state() == cia402::State::kQuickStopActive;
+  }
+  if (!started_ && all_enabled) started_ = true;
+  if (started_) {
+    // The drives' quick stop holds the joints where it found them; every drive enabled again
+    // releases it (the drives hold where they are and take targets from there).
+    if (any_quick_stop && !quick_stopped_) plant_.quick_stop();
+    if (quick_stopped_ && all_enabled) plant_.release_quick_stop(plant_.q());
+    quick_stopped_ = any_quick_stop || (quick_stopped_ && !all_enabled);
+    // A following-error fault: the drive reports it (EMCY, fault); its fault reset clears it.
+    if (plant_.amps().fault && !fault_sent_) {
+      drive(std::max(0, plant_.amps().fault_joint)).inject_fault(0x8611);
+      fault_sent_ = true;
+    }
+    if (fault_sent_ && !plant_.amps().fault) fault_sent_ = false;
+    if (fault_sent_) {
+      bool any_fault = false;
+      for (auto& d : drives_) any_fault = any_fault || d->state() == cia402::State::kFault || d->state() == cia402::State::kFaultReactionActive;
+      if (!any_fault) plant_.clear_fault();
+    }
+    if (all_enabled && !quick_stopped_) {
+      Q6 target;
+      for (std::size_t j = 0; j < 6; ++j)
+        target(static_cast<int>(j)) = static_cast<double>(drives_[j]->target_counts() - zero_counts_[j]) / counts_per_rad_[j];
+      plant_.command_position(target);
+    }
+    master_.advance(s_.dt_s());
+    const int sub = std::max(1, static_cast<int>(std::llround(s_.dt_s() / s_.physics_step_s)));
+    for (int k = 0; k < sub; ++k) plant_.step();
+    ++periods_;
+  }
+  report_positions();
+  ft_.set_wrench(plant_.wrench_S_measured());
+  const auto every = static_cast<std::uint64_t>(std::llround(board_.control_rate_hz / board_.station_rate_hz()));
+  if ((syncs_seen_ - 1) % (every < 1 ? 1 : every) == 0) send_command();
+}
+
+void Station6::send_command() {
+  namespace ml = hal::master_link;
+  if (board_.master_station_control && !control_silent_) {
+    const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
+    buses_.master->send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
+    reset_pending_ = false;
+  }
+  if (master_silent_) return;
+  Cartesian<double, 6> twist;
+  master_.read_rate(twist);
+  const double lin[3] = {twist(0), twist(1), twist(2)}, ang[3] = {twist(3), twist(4), twist(5)};
+  buses_.master->send(ml::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
+  buses_.master->send(ml::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
+  ++seq_;
+  ++commands_;
+}
+
+}  // namespace ntrfc::sim

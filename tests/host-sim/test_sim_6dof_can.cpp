@@ -1,0 +1,150 @@
+// The 6-dof board over CAN (issue 13): the bus layouts the loader takes and refuses, and the
+// paper's section 4 run through CAN (ntrfc-board's BoardArm against Station6 on in-process buses
+// laid out as merlin_3bus.toml) against the in-process laboratory, figure by figure.
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "ntrfc/config/board_config.hpp"
+#include "ntrfc/config/bus_load.hpp"
+#include "ntrfc/sim/can_lab_6dof.hpp"
+#include "ntrfc/sim/run_6dof.hpp"
+#include "ntrfc/sim/scenario_6dof.hpp"
+
+using namespace ntrfc;
+using namespace ntrfc::sim;
+
+namespace {
+
+const std::string kSrc = NTRFC_SOURCE_DIR;
+std::string layout_path(const char* name) { return kSrc + "/board/merlin-linux/config/" + name; }
+
+config::BoardConfig layout(const char* name, const std::vector<std::string>& overrides = {}) {
+  const auto l = config::load_board_config(layout_path(name), overrides);
+  EXPECT_TRUE(l.ok) << l.error;
+  return l.config;
+}
+
+Scenario6 scenario(const char* name, const std::vector<std::string>& overrides = {}) {
+  const Scenario6Load l = load_scenario_6dof(kSrc + "/host-sim/scenarios/" + name, overrides);
+  EXPECT_TRUE(l.ok) << l.error;
+  return l.scenario;
+}
+
+double rel(double a, double b) { return std::fabs(a - b) / std::fabs(b); }
+
+}  // namespace
+
+// The shipped layouts load, each bus at or below 80% at worst-case frame lengths; the same
+// devices at a faster rate are refused with the bus, its load and its largest contributors.
+TEST(BusLayout, ShippedLayoutsFitAndFasterRatesAreRefused) {
+  struct Case {
+    const char* file;
+    double rate_hz;
+    int buses;
+  };
+  for (const Case& c : {Case{"merlin_3bus.toml", 1000, 3}, Case{"merlin_2bus.toml", 500, 2}, Case{"merlin_1bus.toml", 1000.0 / 3, 1}}) {
+    const config::BoardConfig cfg = layout(c.file);
+    EXPECT_NEAR(cfg.control_rate_hz, c.rate_hz, 1e-6) << c.file;
+    ASSERT_EQ(static_cast<int>(cfg.buses.size()), c.buses) << c.file;
+    for (const config::BusLoad& l : config::bus_loads(cfg)) {
+      EXPECT_LE(l.load, config::kMaxBusLoad) << c.file << ": " << l.summary();
+      std::printf("%s: %s\n", c.file, l.summary().c_str());
+    }
+  }
+  // Two buses at 1 kHz: three drives are 745 bits a period, the F/T sensor 305 beside them.
+  auto refused = config::load_board_config(layout_path("merlin_2bus.toml"), {"board.control_rate=1000", "master.station_rate=500"});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("bus[0]: can0 (vcan0): 105.4% of 1000 bits per 1 ms period, above the 80%"), std::string::npos)
+      << refused.error;
+  EXPECT_NE(refused.error.find("largest: drives (nodes 1, 2, 3): RPDO1 + TPDO1 690 bits, F/T: READ_SG + 2 replies 305 bits, SYNC 55.0 bits"),
+            std::string::npos)
+      << refused.error;
+  // One bus at 1 kHz and at 2 ms.
+  refused = config::load_board_config(layout_path("merlin_1bus.toml"), {"board.control_rate=1000", "master.station_rate=1000"});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("bus[0]: can0 (vcan0): 228"), std::string::npos) << refused.error;
+  refused = config::load_board_config(layout_path("merlin_1bus.toml"), {"board.control_rate=500", "master.station_rate=500"});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("bus[0]: can0 (vcan0): 114"), std::string::npos) << refused.error;
+}
+
+// Bring-up over three buses: one CANopen master and one SYNC per bus from the one tick, every
+// drive enabled, the calibration read from the sensor; then each bus carries one SYNC a tick.
+TEST(CanLab6, BringsUpSixDrivesOnTwoBusesAndTheSensorAndStationOnTheThird) {
+  const Scenario6 s = scenario("6dof_corner.toml");
+  CanLab6 lab(s, layout("merlin_3bus.toml"));
+  ASSERT_EQ(lab.error(), "");
+  EXPECT_GT(lab.bring_up_ticks(), 3u);  // NMT, boot-ups, SDO writes, calibration, enable: not instant
+  EXPECT_LT(lab.bring_up_ticks(), 2000u);
+  for (int j = 0; j < 6; ++j) EXPECT_TRUE(lab.station().drive(j).operation_enabled()) << j;
+  const std::uint64_t syncs0 = lab.station().drive(0).syncs(), syncs5 = lab.station().drive(5).syncs();
+  const std::uint64_t periods0 = lab.station().periods(), commands0 = lab.station().commands_sent();
+  for (int k = 0; k < 100; ++k) lab.tick();
+  EXPECT_EQ(lab.station().drive(0).syncs() - syncs0, 100u);  // can0's SYNC
+  EXPECT_EQ(lab.station().drive(5).syncs() - syncs5, 100u);  // can1's SYNC
+  EXPECT_EQ(lab.station().periods() - periods0, 100u);  // the physics: one period a SYNC
+  EXPECT_EQ(lab.station().commands_sent() - commands0, 50u);  // the station at 500 Hz
+  EXPECT_GE(lab.station().reflections(), 100u);   // force reflection every tick
+  EXPECT_EQ(lab.board().phase(), board::BoardPhase::kRunning);
+}
+
+// Section 4 through CAN: each figure against the in-process laboratory. The path adds the frames'
+// quantisation (twist 1e-5 m/s, reflection 0.01 N, gauges, the encoders' 4096 counts a motor turn)
+// and the drives' and the sensor's one-period report delay; the steady forces do not move.
+TEST(Sim6OverCan, SteadyForcesMatchTheInProcessLabAndTheory) {
+  const config::BoardConfig lay = layout("merlin_3bus.toml");
+  for (const char* file : {"6dof_corner.toml", "6dof_z.toml", "6dof_phantom.toml"}) {
+    const Scenario6 s = scenario(file);
+    const Summary6 ip = run_6dof(s), can = run_6dof_can(s, lay);
+    ASSERT_EQ(can.error, "") << file;
+    EXPECT_TRUE(can.ok) << file << ": " << can.supervisor_reason;
+    EXPECT_EQ(can.ticks, ip.ticks) << file;
+    for (int a = 0; a < 3; ++a) {
+      const std::size_t k = static_cast<std::size_t>(a);
+      if (ip.F_theory_N[k] == 0) continue;
+      EXPECT_LT(rel(can.F_ss_N[k], ip.F_ss_N[k]), 0.02) << file << " axis " << a << ": " << can.F_ss_N[k] << " vs " << ip.F_ss_N[k];
+      // v/K_F with the operator's command as scripted (not as it reached the board).
+      EXPECT_LT(rel(can.F_ss_N[k], ip.F_theory_N[k]), 0.03) << file << " axis " << a;
+    }
+    std::printf("%s through CAN: F_ss {%.3f, %.3f, %.3f} N (in-process {%.3f, %.3f, %.3f}), %d bring-up ticks, %.0fx real time\n",
+                file, can.F_ss_N[0], can.F_ss_N[1], can.F_ss_N[2], ip.F_ss_N[0], ip.F_ss_N[1], ip.F_ss_N[2], can.bring_up_ticks,
+                can.real_time_factor);
+  }
+}
+
+TEST(Sim6OverCan, PegInHoleInsertsWithFmaAndBindsWithout) {
+  const config::BoardConfig lay = layout("merlin_3bus.toml");
+  const Scenario6 with = scenario("6dof_peg_hole.toml");
+  const Summary6 ip = run_6dof(with), can = run_6dof_can(with, lay);
+  ASSERT_EQ(can.error, "");
+  EXPECT_TRUE(can.inserted);
+  EXPECT_LT(rel(can.depth_final_m, ip.depth_final_m), 0.02);
+  EXPECT_LT(rel(can.max_force_N, ip.max_force_N), 0.02) << can.max_force_N << " vs " << ip.max_force_N;
+  std::printf("FMA on: depth %.2f mm (in-process %.2f), peak |f| %.1f N (%.1f), peak |m| %.3f N m (%.3f)\n", 1e3 * can.depth_final_m,
+              1e3 * ip.depth_final_m, can.max_force_N, ip.max_force_N, can.max_moment_Nm, ip.max_moment_Nm);
+
+  const Scenario6 without = scenario("6dof_peg_hole.toml", {"ntrfc.K_F_lin_in_per_lbf_s=[0,0,0]", "ntrfc.K_F_ang_rad_per_Nms=[0,0,0]"});
+  const Summary6 ip0 = run_6dof(without), can0 = run_6dof_can(without, lay);
+  ASSERT_EQ(can0.error, "");
+  EXPECT_FALSE(can0.inserted);
+  EXPECT_LT(can0.depth_final_m, 0.5 * without.hole_depth_m);  // binds well short of the bottom
+  EXPECT_EQ(can0.supervisor_state, "fault");                 // stopped on the wrench it could not accommodate
+  std::printf("FMA off: depth %.2f mm (in-process %.2f), peak |f| %.1f N (%.1f), stopped: %s (%s)\n", 1e3 * can0.depth_final_m,
+              1e3 * ip0.depth_final_m, can0.max_force_N, ip0.max_force_N, can0.supervisor_reason.c_str(), ip0.supervisor_reason.c_str());
+}
+
+TEST(Sim6OverCan, FliesThroughTheWristSingularity) {
+  const Scenario6 s = scenario("6dof_singularity.toml");
+  const Summary6 ip = run_6dof(s), can = run_6dof_can(s, layout("merlin_3bus.toml"));
+  ASSERT_EQ(can.error, "");
+  EXPECT_TRUE(can.ok) << can.supervisor_reason;
+  EXPECT_LT(std::fabs(can.q_final_rad[4] - ip.q_final_rad[4]), 0.02 * std::fabs(ip.q_final_rad[4]));
+  EXPECT_LT(rel(can.max_joint_rate_rad_s, ip.max_joint_rate_rad_s), 0.02);
+  EXPECT_LT(can.min_q5_abs_rad, 0.001);  // it went through, not around
+  std::printf("singularity: final q5 %.2f deg (%.2f), max rate %.4f rad/s (%.4f), max step %.4f rad/s (%.4f)\n",
+              can.q_final_rad[4] * 57.2958, ip.q_final_rad[4] * 57.2958, can.max_joint_rate_rad_s, ip.max_joint_rate_rad_s,
+              can.max_rate_step_rad_s, ip.max_rate_step_rad_s);
+}
