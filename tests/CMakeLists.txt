@@ -126,6 +126,7 @@ endif()
 if(NOT CMAKE_CROSSCOMPILING)
   ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 ntrfc_station ntrfc::board_linux SOURCES host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
   ntrfc_test(test_sim_6dof_can LIBS ntrfc_station6 SOURCES host-sim/test_sim_6dof_can.cpp)
+  ntrfc_test(test_fault_injection_6dof_can LIBS ntrfc_station6 SOURCES host-sim/test_fault_injection_6dof_can.cpp)
   # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection_6dof LIBS ntrfc_sim6 SOURCES host-sim/test_fault_injection_6dof.cpp)
   # Every field of every config and scenario file refuses bad values in one line (issue 7).

@@ -23,6 +23,11 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   for (std::size_t j = 0; j < 6; ++j) {
     c.joints[j].bus = layout.joints[j].bus;
     c.joints[j].node = layout.joints[j].node;
+    // The drives' position scaling is the board's hardware (the arm's unless the layout says).
+    c.joints[j].encoder_counts_per_rev = layout.joints[j].encoder_counts_per_rev;
+    c.joints[j].gear_ratio = layout.joints[j].gear_ratio;
+    c.joints[j].direction = layout.joints[j].direction;
+    c.joints[j].zero_counts = layout.joints[j].zero_counts;
   }
   c.heartbeat_producer_ms = layout.heartbeat_producer_ms;
   c.heartbeat_timeout_ms = layout.heartbeat_timeout_ms;

@@ -195,14 +195,15 @@ inline CampaignRow run_campaign_fault(const CampaignFault& f, const LabFactory& 
   return row;
 }
 
-/// Runs every fault of campaign_faults() `runs` times, prints the table and returns the total of
-/// violations; `rows` (optional) gets each row.
+/// Runs every fault of `faults` (default: campaign_faults()) `runs` times, prints the table and
+/// returns the total of violations; `rows` (optional) gets each row.
 inline int run_campaign(const LabFactory& make, const CampaignTiming& timing, int runs, std::uint32_t seed,
-                        std::vector<CampaignRow>* rows = nullptr) {
+                        std::vector<CampaignRow>* rows = nullptr, const std::vector<CampaignFault>* faults = nullptr) {
   std::printf("\n| fault | runs | violations | stopped | not detected | worst detection (ticks) | worst stop (periods) | worst force (N) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   int total = 0;
-  for (const CampaignFault& f : campaign_faults()) {
+  const std::vector<CampaignFault> list = faults ? *faults : campaign_faults();
+  for (const CampaignFault& f : list) {
     const CampaignRow r = run_campaign_fault(f, make, timing, runs, seed++);
     std::printf("| %s | %d | %d | %d | %d | %d | %d | %.2f |\n", f.name, r.runs, r.violations, r.stopped, r.undetected,
                 r.worst_detect_ticks, r.worst_stop_ticks, r.worst_force_N);

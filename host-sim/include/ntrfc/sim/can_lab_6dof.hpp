@@ -38,7 +38,15 @@ class CanLab6 {
   using Board = board::BoardArm;
   static constexpr int kMaxBringUpTicks = 20000;
 
-  CanLab6(const Scenario6& s, const config::BoardConfig& layout, const hal::FaultSwitches* faults = nullptr) : s_(s) {
+  /// Fault injection at bring-up: the drive of `node` refuses SDO writes to `index` (an abort).
+  struct RejectAtBringUp {
+    std::uint8_t node;
+    std::uint16_t index;
+  };
+
+  CanLab6(const Scenario6& s, const config::BoardConfig& layout, const hal::FaultSwitches* faults = nullptr,
+          const RejectAtBringUp* reject = nullptr)
+      : s_(s), faults_(faults) {
     cfg_ = can_lab_config(s, layout, error_);
     if (!error_.empty()) return;
     auto on = [&](int b) -> Bus& { return buses_[static_cast<std::size_t>(b)]; };
@@ -70,6 +78,9 @@ class CanLab6 {
       error_ = station_->error();
       return;
     }
+    if (reject)
+      for (int j = 0; j < 6; ++j)
+        if (cfg_.joints[static_cast<std::size_t>(j)].node == reject->node) station_->drive(j).reject(reject->index);
     board_ = std::make_unique<Board>(cfg_, bb, clock_, faults);
     // Bring-up and enabling over the buses (NMT, boot-ups, SDO configuration, the F/T calibration,
     // the enable sequence): the physics waits at rest until every drive is enabled.
@@ -85,7 +96,7 @@ class CanLab6 {
 
   /// One control period: the board's tick, then the station (and the physics) over the period.
   void tick() {
-    board_->tick();
+    board_->tick(faults_ && faults_->overrun);
     station_->poll();
     clock_.advance_ns(static_cast<std::uint64_t>(std::llround(cfg_.period_s() * 1e9)));
   }
@@ -107,6 +118,7 @@ class CanLab6 {
 
  private:
   Scenario6 s_;
+  const hal::FaultSwitches* faults_;
   config::BoardConfig cfg_;
   std::string error_;
   std::array<Bus, board::kMaxBuses> buses_;

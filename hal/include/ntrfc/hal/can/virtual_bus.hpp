@@ -70,6 +70,9 @@ class VirtualCanBus {
 
   void set_time_ns(std::uint64_t t) { time_ns_ = t; }
   void set_state(CanBusState s) { state_ = s; }
+  /// A cut bus (fault injection): frames are sent but reach nobody; the controllers' state is
+  /// unchanged, so only the silence itself (heartbeats, PDOs, replies) tells.
+  void set_cut(bool c) { cut_ = c; }
   /// Every frame sent on the bus, in order, is also offered to a tap (e.g. a capture writer).
   void set_tap(void (*tap)(void* ctx, const CanFrame&), void* ctx) {
     tap_ = tap;
@@ -84,7 +87,7 @@ class VirtualCanBus {
     f.timestamp_ns = time_ns_;
     ++sent_;
     if (tap_) tap_(tap_ctx_, f);
-    for (std::size_t i = 0; i < n_nodes_; ++i) {
+    for (std::size_t i = 0; i < n_nodes_ && !cut_; ++i) {
       Endpoint* e = nodes_[i];
       if (e != &from && e->accepts(f)) e->push(f);
     }
@@ -96,6 +99,7 @@ class VirtualCanBus {
   std::uint64_t time_ns_ = 0;
   std::uint64_t sent_ = 0;
   CanBusState state_ = CanBusState::kErrorActive;
+  bool cut_ = false;
   void (*tap_)(void*, const CanFrame&) = nullptr;
   void* tap_ctx_ = nullptr;
 };
