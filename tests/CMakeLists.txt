@@ -32,7 +32,8 @@ ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp $
 # The HAL against the protocol-level emulators of host-sim (header-only: the drive, the ATI board).
 ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
            hal/test_board_runtime.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
-           hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
+           hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_cia402_bringup.cpp hal/test_sdo_upload.cpp
+           hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_include_directories(test_hal PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware). Debian

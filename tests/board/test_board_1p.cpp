@@ -51,7 +51,8 @@ TEST(Board1P, AnAmplifierFallingSilentDuringBringUpIsAFaultAndTheBoardShutsDown)
   lab.s_drive.set_filters(&none, 1);
   const int k = lab.run_until(board::BoardPhase::kFault, 500);
   ASSERT_EQ(lab.board->phase(), board::BoardPhase::kFault);
-  EXPECT_EQ(lab.board->fault_reason(), "servo amplifiers: SDO timeout (joint 0)");
+  // The first SDO transfer of the bring-up is the read of the device type, 0x1000.
+  EXPECT_EQ(lab.board->fault_reason(), "servo amplifiers: SDO timeout (joint 0): node 1 0x1000sub0: no SDO reply");
   EXPECT_LE(k, 50 + 2);
   for (int i = 0; i < 100; ++i) lab.tick();
   EXPECT_TRUE(lab.board->done());

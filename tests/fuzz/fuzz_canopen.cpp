@@ -159,12 +159,14 @@ class CheckedEndpoint final : public CanBus {
     } else if (const int i = drive_at(id, kRpdo1Base); i >= 0) {
       FUZZ_CHECK(f.len == 6);
       const std::uint32_t cw = get_le(f.data.data(), 2);
-      FUZZ_CHECK(cw == 0x00 || cw == 0x02 || cw == 0x06 || cw == 0x07 || cw == 0x0F || cw == 0x80);
+      FUZZ_CHECK(cw == 0x00 || cw == 0x02 || cw == 0x06 || cw == 0x07 || cw == 0x0F || cw == 0x1F || cw == 0x80);
       if (phase != MasterPhase::kEnabled)
         FUZZ_CHECK_MSG(static_cast<std::int32_t>(get_le(f.data.data() + 2, 4)) == pos_[static_cast<size_t>(i)],
                        "an RPDO1 outside kEnabled must hold the drive at its reported position");
     } else if (drive_at(id, kSdoRxBase) >= 0) {
-      FUZZ_CHECK(f.len == 8 && (f.data[0] == 0x2F || f.data[0] == 0x2B || f.data[0] == 0x23));
+      // Downloads, upload requests (initiate, segments with either toggle) and the client's aborts.
+      const std::uint8_t c = f.data[0];
+      FUZZ_CHECK(f.len == 8 && (c == 0x2F || c == 0x2B || c == 0x23 || c == 0x40 || c == 0x60 || c == 0x70 || c == 0x80));
       FUZZ_CHECK(phase == MasterPhase::kConfiguring);
     } else {
       FUZZ_CHECK_MSG(false, "the master sent an unexpected frame");
@@ -294,8 +296,9 @@ void run_master(Input& in) {
         break;
       }
       case 11: {
+        const bool bring_up = m.fault_in_bring_up();  // a bring-up fault takes start(), not a reset
         const bool ok = m.fault_reset();
-        FUZZ_CHECK(ok == (before == MasterPhase::kFault && master_ep.state() != CanBusState::kBusOff));
+        FUZZ_CHECK(ok == (before == MasterPhase::kFault && master_ep.state() != CanBusState::kBusOff && !bring_up));
         FUZZ_CHECK(m.phase() == (ok ? MasterPhase::kResetting : before));
         break;
       }

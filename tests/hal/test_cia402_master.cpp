@@ -73,6 +73,8 @@ TEST(Cia402Master, BringsUpConfiguresAndEnablesWithoutMoving) {
     EXPECT_EQ(d->object(0x1600, 1), 0x60400010u);
     EXPECT_EQ(d->object(0x1A00, 2), 0x60640020u);
     EXPECT_EQ(d->object(0x1800, 2), 1u);  // every SYNC
+    EXPECT_EQ(d->object(0x1400, 2), 1u);  // RPDO1 synchronous: the targets taken at the SYNC
+    EXPECT_EQ(d->object(0x6061, 0), 8u);  // the mode read back
     EXPECT_EQ(d->object(0x1017, 0), 50u);
   }
   for (int k = 0; k < 5; ++k) r.tick();  // TPDOs report the actual positions

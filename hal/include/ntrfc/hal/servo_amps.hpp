@@ -37,6 +37,9 @@ enum class ServoFault : std::uint8_t {
   kBusOff,
   kResetTimeout,     ///< a drive stayed in fault after recover()
   kFollowingError,   ///< a drive's own following-error limit
+  kDeviceRefused,    ///< bring-up: not the drive expected (device type, identity, modes, mode read back)
+  kHomingFailed,     ///< bring-up: homing timed out or the drive reported a homing error
+  kBadDriveConfig,   ///< bring-up: a drive's extra SDO write is malformed (size not 1, 2 or 4)
 };
 
 constexpr const char* to_string(ServoPhase p) {
@@ -66,6 +69,9 @@ constexpr const char* to_string(ServoFault f) {
     case ServoFault::kBusOff: return "bus off";
     case ServoFault::kResetTimeout: return "fault reset timeout";
     case ServoFault::kFollowingError: return "following error";
+    case ServoFault::kDeviceRefused: return "drive refused";
+    case ServoFault::kHomingFailed: return "homing failed";
+    case ServoFault::kBadDriveConfig: return "bad drive config";
   }
   return "?";
 }

@@ -1,16 +1,33 @@
-// A CiA 402 drive on a CAN bus, for host-sim and tests: NMT, an object dictionary for the
-// objects the master configures (expedited SDO; anything else is aborted with 0x06020000,
-// "object does not exist"), heartbeat producer, the 402 state machine (cia402.hpp's table), CSP:
-// on each SYNC the last RPDO1 is applied and TPDO1 (statusword, position actual) is sent.
-// By default the position follows the target exactly while operation is enabled (an ideal
-// position loop); with set_ideal_tracking(false) a plant model owns the position (it reads
-// target_counts() and operation_enabled() and calls set_position_counts()). Faults: a momentary
-// fault (EMCY, fault reaction, fault until a reset edge) or a persistent one (a reset does not
-// clear it while the cause is there); leaving fault sends EMCY 0x0000. poll() once per millisecond.
+// A CiA 402 drive on a CAN bus, for host-sim and tests: NMT, an object dictionary (SDO download
+// expedited, upload expedited and segmented; anything else aborted: 0x06020000 "object does not
+// exist", 0x06010002 a write to a read-only object, 0x06070010 a write of the wrong size),
+// heartbeat producer, the 402 state machine (cia402.hpp's table), CSP and homing.
+//
+// Objects (board/merlin-linux/eds/ntrfc_emulated_drive.eds describes them): 0x1000 device type,
+// 0x1008 device name (longer than 4 bytes: a segmented upload), 0x1017 heartbeat producer, 0x1018
+// identity (sub 1..4), 0x1400 / 0x1600 RPDO1, 0x1800 / 0x1A00 TPDO1, 0x6040 controlword, 0x6041
+// statusword, 0x6060 / 0x6061 modes of operation (the display mirrors 0x6060), 0x6064 position
+// actual, 0x607A target position, 0x607C home offset, 0x6098 homing method, 0x60C2 interpolation
+// period, 0x6502 supported drive modes; the identity, the modes and the name are configurable.
+//
+// RPDO1 (controlword, target) is taken as its transmission type 0x1400 sub 2 says: 1..240, at
+// the next SYNC (synchronous); 0xFE / 0xFF (the default), the moment it arrives. The state
+// machine steps at every SYNC, with the last controlword received; then TPDO1 (statusword,
+// position actual) is sent. In CSP (0x6060 = 8; and any mode but homing) the position follows
+// the target exactly while operation is enabled (an ideal position loop); with
+// set_ideal_tracking(false) a plant model owns the position (it reads target_counts() and
+// operation_enabled() and calls set_position_counts()). Homing mode (6): a rising edge of
+// controlword bit 4 while operation is enabled starts homing; methods 35 and 37 (the current
+// position is home) set the position to the home offset 0x607C at once and report homing attained
+// (statusword bits 12 and 10); any other method never completes (there is no switch to find).
+// Faults: a momentary fault (EMCY, fault reaction, fault until a reset edge) or a persistent one
+// (a reset does not clear it while the cause is there); leaving fault sends EMCY 0x0000.
+// poll() once per millisecond.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <string>
 #include <utility>
 
 #include "ntrfc/hal/can/bus.hpp"
@@ -24,17 +41,52 @@ namespace cia402 = hal::cia402;
 
 class Cia402DriveEmulator {
  public:
-  Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node) : bus_(bus), node_(node) {
-    for (auto key : {std::pair<std::uint16_t, std::uint8_t>{0x1017, 0}, {0x6060, 0}, {0x60C2, 1}, {0x60C2, 2},
-                     {0x1400, 1}, {0x1600, 0}, {0x1600, 1}, {0x1600, 2}, {0x1800, 1}, {0x1800, 2},
-                     {0x1A00, 0}, {0x1A00, 1}, {0x1A00, 2}})
-      od_[key] = 0;
+  /// What the drive says it is.
+  struct Identity {
+    std::uint32_t device_type = 0x00020192;  ///< CiA 402, servo drive
+    std::uint32_t vendor_id = 0x4E545246;    ///< "NTRF"
+    std::uint32_t product_code = 0x00000402;
+    std::uint32_t revision = 0x00010000;
+    std::uint32_t serial = 1;
+    std::uint32_t supported_modes = 0x000000A0;  ///< 0x6502: CSP (bit 7) and homing (bit 5)
+    std::string name = "NTRFC emulated CiA 402 drive";
+  };
+
+  Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node) : Cia402DriveEmulator(bus, node, Identity{}) {}
+  Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node, Identity id) : bus_(bus), node_(node), name_(std::move(id.name)) {
+    const Access ro = Access::kRo, rw = Access::kRw;
+    entry(0x1000, 0, id.device_type, 4, ro);
+    entry(0x1017, 0, 0, 2, rw);
+    entry(0x1018, 0, 4, 1, ro);
+    entry(0x1018, 1, id.vendor_id, 4, ro);
+    entry(0x1018, 2, id.product_code, 4, ro);
+    entry(0x1018, 3, id.revision, 4, ro);
+    entry(0x1018, 4, id.serial, 4, ro);
+    entry(0x1400, 0, 2, 1, ro);
+    entry(0x1400, 1, 0x200u + node, 4, rw);
+    entry(0x1400, 2, 0xFF, 1, rw);  // asynchronous until told otherwise
+    entry(0x1600, 0, 0, 1, rw);
+    entry(0x1600, 1, 0, 4, rw);
+    entry(0x1600, 2, 0, 4, rw);
+    entry(0x1800, 0, 2, 1, ro);
+    entry(0x1800, 1, 0x180u + node, 4, rw);
+    entry(0x1800, 2, 0xFF, 1, rw);
+    entry(0x1A00, 0, 0, 1, rw);
+    entry(0x1A00, 1, 0, 4, rw);
+    entry(0x1A00, 2, 0, 4, rw);
+    entry(0x6060, 0, 0, 1, rw);
+    entry(0x607C, 0, 0, 4, rw);
+    entry(0x6098, 0, 0, 1, rw);
+    entry(0x60C2, 0, 2, 1, ro);
+    entry(0x60C2, 1, 0, 1, rw);
+    entry(0x60C2, 2, 0, 1, rw);
+    entry(0x6502, 0, id.supported_modes, 4, ro);
   }
 
   void poll() {
     hal::CanFrame f;
     while (bus_.receive(f)) handle(f);
-    const std::uint32_t hb = od_[{0x1017, 0}];
+    const std::uint32_t hb = od_[{0x1017, 0}].value;
     if (hb > 0 && !silent_ && nmt_ != cia301::NmtState::kBootUp && ++since_heartbeat_ >= hb) {
       since_heartbeat_ = 0;
       bus_.send(cia301::heartbeat(node_, nmt_));
@@ -46,15 +98,34 @@ class Cia402DriveEmulator {
   cia301::NmtState nmt_state() const { return nmt_; }
   std::int32_t position_counts() const { return position_; }
   void set_position_counts(std::int32_t p) { position_ = p; }
+  /// The target the drive works to (taken from RPDO1 as its transmission type says).
   std::int32_t target_counts() const { return target_; }
   bool operation_enabled() const { return state_ == cia402::State::kOperationEnabled; }
   void set_ideal_tracking(bool on) { ideal_ = on; }
   /// SYNCs taken while operational (the drive's clock: one per control period).
   std::uint64_t syncs() const { return syncs_; }
-  std::uint32_t object(std::uint16_t index, std::uint8_t sub) { return od_[{index, sub}]; }
+  /// An object's value (0 if the drive has no such object). 0x6061 mirrors 0x6060.
+  std::uint32_t object(std::uint16_t index, std::uint8_t sub) const {
+    std::uint32_t v = 0;
+    read_value(index, sub, v);
+    return v;
+  }
+  /// Sets an object as if the drive's firmware had (tests: a drive that reports something else).
+  void set_object(std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
+    const auto it = od_.find({index, sub});
+    if (it != od_.end()) it->second.value = value;
+  }
+  const std::string& device_name() const { return name_; }
+  /// True once homing mode has found home (statusword bit 12 in homing mode); it stays found.
+  bool homing_attained() const { return homing_ == Homing::kAttained; }
+  /// 0x6061 reports this instead of mirroring 0x6060 (-1: mirror again): a drive that does not
+  /// take the mode it is given.
+  void set_mode_display(int v) { mode_display_ = v; }
+  /// Answer no SDO request (a drive whose SDO server hangs).
+  void set_sdo_silent(bool s) { sdo_silent_ = s; }
   /// Stop sending heartbeats (a dead drive or a broken cable).
   void set_silent(bool s) { silent_ = s; }
-  /// Refuse SDO writes to this object (abort 0x06090030, value range exceeded).
+  /// Refuse SDO transfers of this object (abort 0x06090030, value range exceeded).
   void reject(std::uint16_t index) { rejected_ = index; }
   /// A drive fault: EMCY now, fault reaction at the next SYNC. A persistent fault stays until
   /// clear_fault_cause().
@@ -66,6 +137,49 @@ class Cia402DriveEmulator {
   void clear_fault_cause() { cause_ = false; }
 
  private:
+  enum class Access : std::uint8_t { kRo, kRw };
+  enum class Homing : std::uint8_t { kNotStarted, kInProgress, kAttained };
+  struct Entry {
+    std::uint32_t value = 0;
+    std::uint8_t size = 4;
+    Access access = Access::kRw;
+  };
+  static constexpr std::uint32_t kModeHoming = 6;
+
+  void entry(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size, Access a) {
+    od_[{index, sub}] = Entry{value, size, a};
+  }
+  std::uint32_t mode() const { return od_.at({0x6060, 0}).value; }
+  bool synchronous_rpdo() const {
+    const std::uint32_t t = od_.at({0x1400, 2}).value;
+    return t >= 1 && t <= 240;
+  }
+  std::uint16_t statusword() const {
+    std::uint16_t sw = cia402::statusword_of(state_);
+    if (mode() == kModeHoming) {
+      if (homing_ == Homing::kAttained) sw |= 0x1400;        // homing attained, target reached
+      else if (homing_ == Homing::kNotStarted) sw |= 0x0400;  // not started (or interrupted)
+    }
+    return sw;
+  }
+  /// The value and size of an object for an upload; false if there is none.
+  bool read_value(std::uint16_t index, std::uint8_t sub, std::uint32_t& v, std::uint8_t* size = nullptr) const {
+    std::uint8_t n = 4;
+    if (sub == 0 && index == 0x6040) v = controlword_, n = 2;
+    else if (sub == 0 && index == 0x6041) v = statusword(), n = 2;
+    else if (sub == 0 && index == 0x6061) v = mode_display_ >= 0 ? static_cast<std::uint32_t>(mode_display_) : mode(), n = 1;
+    else if (sub == 0 && index == 0x6064) v = static_cast<std::uint32_t>(position_);
+    else if (sub == 0 && index == 0x607A) v = static_cast<std::uint32_t>(target_);
+    else {
+      const auto it = od_.find({index, sub});
+      if (it == od_.end()) return false;
+      v = it->second.value;
+      n = it->second.size;
+    }
+    if (size) *size = n;
+    return true;
+  }
+
   void handle(const hal::CanFrame& f) {
     const std::uint32_t id = f.identifier();
     if (id == cia301::kNmt && f.len == 2 && (f.data[1] == 0 || f.data[1] == node_)) {
@@ -73,6 +187,7 @@ class Cia402DriveEmulator {
         case cia301::NmtCommand::kResetNode:
         case cia301::NmtCommand::kResetCommunication:
           nmt_ = cia301::NmtState::kPreOperational;
+          segmented_ = false;
           bus_.send(cia301::heartbeat(node_, cia301::NmtState::kBootUp));
           break;
         case cia301::NmtCommand::kStart: nmt_ = cia301::NmtState::kOperational; break;
@@ -80,22 +195,52 @@ class Cia402DriveEmulator {
         case cia301::NmtCommand::kPreOperational: nmt_ = cia301::NmtState::kPreOperational; break;
       }
     } else if (id == cia301::kSdoRxBase + node_ && f.len == 8) {
-      sdo(f);
+      if (nmt_ != cia301::NmtState::kStopped && !sdo_silent_) sdo(f);
     } else if (id == cia301::kRpdo1Base + node_ && f.len == 6 && nmt_ == cia301::NmtState::kOperational) {
       controlword_ = static_cast<std::uint16_t>(cia301::get_le(f.data.data(), 2));
-      target_ = static_cast<std::int32_t>(cia301::get_le(f.data.data() + 2, 4));
+      rx_target_ = static_cast<std::int32_t>(cia301::get_le(f.data.data() + 2, 4));
+      if (!synchronous_rpdo()) {  // event-driven: the target is taken now
+        target_ = rx_target_;
+        follow();
+      }
     } else if (id == cia301::kSync && f.len == 0 && nmt_ == cia301::NmtState::kOperational) {
       ++syncs_;
+      if (synchronous_rpdo()) target_ = rx_target_;
       const cia402::State before = state_;
       state_ = cia402::drive_transition(state_, controlword_, prev_controlword_, fault_event_ || cause_);
       if (state_ == cia402::State::kFaultReactionActive) fault_event_ = false;
-      prev_controlword_ = controlword_;
       if (before == cia402::State::kFault && state_ != cia402::State::kFault) send_emcy(0x0000, 0x00);  // error reset
-      if (ideal_ && state_ == cia402::State::kOperationEnabled) position_ = target_;
+      homing(controlword_, prev_controlword_);
+      prev_controlword_ = controlword_;
+      follow();
       std::uint8_t d[6];
-      cia301::put_le(d, cia402::statusword_of(state_), 2);
+      cia301::put_le(d, statusword(), 2);
       cia301::put_le(d + 2, static_cast<std::uint32_t>(position_), 4);
       bus_.send(hal::CanFrame::standard(cia301::kTpdo1Base + node_, 6, d));
+    }
+  }
+
+  /// The ideal position loop (any mode but homing).
+  void follow() {
+    if (ideal_ && state_ == cia402::State::kOperationEnabled && mode() != kModeHoming) position_ = target_;
+  }
+
+  void homing(std::uint16_t cw, std::uint16_t prev_cw) {
+    if (mode() != kModeHoming || state_ != cia402::State::kOperationEnabled) {
+      if (homing_ == Homing::kInProgress) homing_ = Homing::kNotStarted;  // interrupted; attained stays
+      return;
+    }
+    if ((cw & 0x10) && !(prev_cw & 0x10)) {
+      const std::uint32_t method = od_.at({0x6098, 0}).value & 0xFFu;
+      if (method == 35 || method == 37) {
+        position_ = static_cast<std::int32_t>(od_.at({0x607C, 0}).value);
+        target_ = rx_target_ = position_;
+        homing_ = Homing::kAttained;
+      } else {
+        homing_ = Homing::kInProgress;  // no switch to find: never done
+      }
+    } else if (!(cw & 0x10) && homing_ == Homing::kInProgress) {
+      homing_ = Homing::kNotStarted;  // interrupted
     }
   }
 
@@ -104,35 +249,103 @@ class Cia402DriveEmulator {
     bus_.send(hal::CanFrame::standard(cia301::kEmcyBase + node_, 8, d));
   }
 
+  void sdo_abort(std::uint16_t index, std::uint8_t sub, std::uint32_t code) {
+    segmented_ = false;
+    bus_.send(cia301::sdo_abort(cia301::kSdoTxBase, node_, index, sub, code));
+  }
+
   void sdo(const hal::CanFrame& f) {
     const std::uint8_t cmd = f.data[0];
+    if (cmd == 0x80) {  // the client aborts
+      segmented_ = false;
+      return;
+    }
+    if ((cmd & 0xEF) == 0x60) return upload_segment((cmd & 0x10) != 0);
     const std::uint16_t index = static_cast<std::uint16_t>(cia301::get_le(f.data.data() + 1, 2));
     const std::uint8_t sub = f.data[3];
-    std::uint8_t d[8] = {0x60, f.data[1], f.data[2], sub, 0, 0, 0, 0};
-    const auto it = od_.find({index, sub});
-    std::uint32_t abort = 0;
-    if (it == od_.end()) abort = 0x06020000u;  // object does not exist
-    else if (index == rejected_) abort = 0x06090030u;
-    else if (cmd == 0x2F || cmd == 0x2B || cmd == 0x23) it->second = cia301::get_le(f.data.data() + 4, cmd == 0x2F ? 1 : cmd == 0x2B ? 2 : 4);
-    else abort = 0x05040001u;  // command specifier not valid
-    if (abort) {
-      d[0] = 0x80;
-      cia301::put_le(d + 4, abort, 4);
+    segmented_ = false;
+    if (index == rejected_) return sdo_abort(index, sub, 0x06090030u);
+    if (cmd == 0x40) return upload(index, sub);
+    const std::uint8_t size = cmd == 0x2F ? 1 : cmd == 0x2B ? 2 : cmd == 0x27 ? 3 : cmd == 0x23 ? 4 : 0;
+    if (size == 0) return sdo_abort(index, sub, 0x05040001u);  // command specifier not valid
+    const std::uint32_t value = cia301::get_le(f.data.data() + 4, size);
+    if (index == 0x6040 && sub == 0) {
+      controlword_ = static_cast<std::uint16_t>(value);
+    } else if (index == 0x607A && sub == 0) {
+      target_ = rx_target_ = static_cast<std::int32_t>(value);
+    } else {
+      const auto it = od_.find({index, sub});
+      if (it == od_.end()) {
+        std::uint32_t v;
+        return sdo_abort(index, sub, read_value(index, sub, v) ? 0x06010002u : 0x06020000u);
+      }
+      if (it->second.access == Access::kRo) return sdo_abort(index, sub, 0x06010002u);  // read only
+      if (it->second.size != size) return sdo_abort(index, sub, 0x06070010u);           // length
+      it->second.value = value;
     }
+    const std::uint8_t d[8] = {0x60, f.data[1], f.data[2], sub, 0, 0, 0, 0};
+    bus_.send(hal::CanFrame::standard(cia301::kSdoTxBase + node_, 8, d));
+  }
+
+  void upload(std::uint16_t index, std::uint8_t sub) {
+    std::uint8_t d[8] = {0x40, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8), sub, 0, 0, 0, 0};
+    if (index == 0x1008 && sub == 0 && name_.size() > 4) {  // segmented: the size, then the segments
+      d[0] = 0x41;
+      cia301::put_le(d + 4, static_cast<std::uint32_t>(name_.size()), 4);
+      segmented_ = true;
+      seg_offset_ = 0;
+      seg_toggle_ = false;
+      seg_index_ = index;
+      seg_sub_ = sub;
+    } else if (index == 0x1008 && sub == 0 && name_.empty()) {
+      d[0] = 0x4F;  // one byte, NUL
+    } else if (index == 0x1008 && sub == 0) {
+      d[0] = static_cast<std::uint8_t>(0x43 | ((4 - name_.size()) << 2));
+      for (std::size_t i = 0; i < name_.size(); ++i) d[4 + i] = static_cast<std::uint8_t>(name_[i]);
+    } else {
+      std::uint32_t v = 0;
+      std::uint8_t n = 4;
+      if (!read_value(index, sub, v, &n)) return sdo_abort(index, sub, 0x06020000u);
+      d[0] = static_cast<std::uint8_t>(0x43 | ((4 - n) << 2));
+      cia301::put_le(d + 4, v, n);
+    }
+    bus_.send(hal::CanFrame::standard(cia301::kSdoTxBase + node_, 8, d));
+  }
+
+  void upload_segment(bool toggle) {
+    if (!segmented_) return sdo_abort(0, 0, 0x05040001u);
+    if (toggle != seg_toggle_) return sdo_abort(seg_index_, seg_sub_, 0x05030000u);  // toggle bit
+    std::uint8_t d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    const std::size_t left = name_.size() - seg_offset_;
+    const std::size_t n = left < 7 ? left : 7;
+    for (std::size_t i = 0; i < n; ++i) d[1 + i] = static_cast<std::uint8_t>(name_[seg_offset_ + i]);
+    seg_offset_ += n;
+    const bool last = seg_offset_ == name_.size();
+    d[0] = static_cast<std::uint8_t>((toggle ? 0x10 : 0x00) | ((7 - n) << 1) | (last ? 0x01 : 0x00));
+    seg_toggle_ = !seg_toggle_;
+    if (last) segmented_ = false;
     bus_.send(hal::CanFrame::standard(cia301::kSdoTxBase + node_, 8, d));
   }
 
   hal::CanBus& bus_;
   std::uint8_t node_;
-  std::map<std::pair<std::uint16_t, std::uint8_t>, std::uint32_t> od_;
+  std::string name_;
+  std::map<std::pair<std::uint16_t, std::uint8_t>, Entry> od_;
   cia301::NmtState nmt_ = cia301::NmtState::kBootUp;
   cia402::State state_ = cia402::State::kSwitchOnDisabled;
+  Homing homing_ = Homing::kNotStarted;
   std::uint16_t controlword_ = 0, prev_controlword_ = 0;
-  std::int32_t target_ = 0, position_ = 0;
+  std::int32_t target_ = 0, rx_target_ = 0, position_ = 0;
   std::uint32_t since_heartbeat_ = 0;
   std::uint64_t syncs_ = 0;
   std::uint16_t rejected_ = 0;
-  bool silent_ = false, fault_event_ = false, cause_ = false, ideal_ = true;
+  bool silent_ = false, fault_event_ = false, cause_ = false, ideal_ = true, sdo_silent_ = false;
+  int mode_display_ = -1;
+  // A segmented upload in progress (0x1008).
+  bool segmented_ = false, seg_toggle_ = false;
+  std::size_t seg_offset_ = 0;
+  std::uint16_t seg_index_ = 0;
+  std::uint8_t seg_sub_ = 0;
 };
 
 }  // namespace ntrfc::sim

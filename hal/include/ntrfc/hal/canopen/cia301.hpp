@@ -1,5 +1,5 @@
 // The CiA 301 (CANopen application layer) subset the board's master needs, as frame builders
-// and parsers: NMT, SYNC, PDOs, expedited SDO, heartbeat and EMCY. Pure functions on CanFrame,
+// and parsers: NMT, SYNC, PDOs, expedited SDO (and segmented upload), heartbeat and EMCY. Pure functions on CanFrame,
 // no state and no allocation; the driver (next) sequences them. COB-IDs are the predefined
 // connection set: function code << 7 | node id.
 #pragma once
@@ -134,6 +134,63 @@ inline bool parse_sdo_response(const CanFrame& f, SdoResponse& r) {
   } else {
     return false;
   }
+  return true;
+}
+
+/// Segmented SDO upload (CiA 301 §7.2.4.3.5): the client's upload segment request, command
+/// 0x60 with the toggle bit (0x10) alternating from 0; no index (the transfer in flight is meant).
+inline CanFrame sdo_upload_segment_request(std::uint8_t node, bool toggle) {
+  const std::uint8_t d[8] = {static_cast<std::uint8_t>(0x60 | (toggle ? 0x10 : 0x00)), 0, 0, 0, 0, 0, 0, 0};
+  return CanFrame::standard(kSdoRxBase + node, 8, d);
+}
+
+/// SDO abort transfer (either side): command 0x80, the object, the 32-bit abort code.
+inline CanFrame sdo_abort(std::uint32_t base, std::uint8_t node, std::uint16_t index, std::uint8_t subindex,
+                          std::uint32_t code) {
+  std::uint8_t d[8] = {0x80, 0, 0, 0, 0, 0, 0, 0};
+  put_le(d + 1, index, 2);
+  d[3] = subindex;
+  put_le(d + 4, code, 4);
+  return CanFrame::standard(base + node, 8, d);
+}
+
+/// A server's initiate upload response that opens a segmented transfer (command 0x40 or 0x41:
+/// e = 0; with s = 1 bytes 4..7 hold the size). Expedited responses are parse_sdo_response's.
+struct SdoUploadInitiate {
+  std::uint8_t node = 0;
+  std::uint16_t index = 0;
+  std::uint8_t subindex = 0;
+  bool size_indicated = false;
+  std::uint32_t size = 0;
+};
+inline bool parse_sdo_upload_initiate(const CanFrame& f, SdoUploadInitiate& r) {
+  const std::uint8_t n = node_of(f, kSdoTxBase, 8);
+  if (n == 0 || (f.data[0] & 0xFE) != 0x40) return false;
+  r.node = n;
+  r.index = static_cast<std::uint16_t>(get_le(f.data.data() + 1, 2));
+  r.subindex = f.data[3];
+  r.size_indicated = (f.data[0] & 0x01) != 0;
+  r.size = r.size_indicated ? get_le(f.data.data() + 4, 4) : 0;
+  return true;
+}
+
+/// A server's upload segment response (command 000t nnnc): toggle t, 7 - n data bytes in bytes
+/// 1..7, c = 1 on the last segment.
+struct SdoUploadSegment {
+  std::uint8_t node = 0;
+  bool toggle = false;
+  bool last = false;
+  std::uint8_t len = 0;  ///< data bytes (0..7)
+  const std::uint8_t* data = nullptr;  ///< into the frame parsed
+};
+inline bool parse_sdo_upload_segment(const CanFrame& f, SdoUploadSegment& s) {
+  const std::uint8_t n = node_of(f, kSdoTxBase, 8);
+  if (n == 0 || (f.data[0] & 0xE0) != 0x00) return false;
+  s.node = n;
+  s.toggle = (f.data[0] & 0x10) != 0;
+  s.last = (f.data[0] & 0x01) != 0;
+  s.len = static_cast<std::uint8_t>(7 - ((f.data[0] >> 1) & 0x07));
+  s.data = f.data.data() + 1;
   return true;
 }
 

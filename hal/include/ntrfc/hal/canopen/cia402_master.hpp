@@ -9,9 +9,31 @@
 //   PDO / SYNC          RPDO1 + TPDO1 mapping and the cyclic frames (csp_pdo.hpp)
 //   the 402 machine     per drive: enable, quick stop, fault reset (drive_402.hpp)
 //
-// Phases: bring-up (NMT reset communication, boot-up, SDO configuration, NMT start) -> configured
-// -> the enable sequence -> enabled (one RPDO1 per drive then SYNC every control tick; TPDO1,
-// heartbeats and EMCY watched). Timeouts are in microseconds of the clock, not in ticks.
+// Phases: bring-up (NMT reset communication, boot-up, per drive the identification and the SDO
+// configuration, NMT start, homing of the homed joints) -> configured -> the enable sequence ->
+// enabled (one RPDO1 per drive then SYNC every control tick; TPDO1, heartbeats and EMCY watched).
+// Timeouts are in microseconds of the clock, not in ticks.
+//
+// Bring-up of each drive, in order, every step an SDO transfer answered before the next:
+//   identify   read 0x1000 device type (low 16 bits 402 = 0x0192, else the drive is refused),
+//              0x1018 sub 1 vendor id and sub 2 product code (refused if they differ from the
+//              drive's config, where it gives them), 0x6502 supported drive modes (CSP, bit 7;
+//              homing, bit 5, for a homed joint), 0x1008 device name (a segmented upload, kept
+//              for the board's log: device_name())
+//   configure  the CSP writes (csp_pdo.hpp: heartbeat producer, 0x6060 = 8 and 0x6061 read back
+//              = 8, the interpolation period, RPDO1 and TPDO1 mapping and transmission type 1),
+//              then the drive's extra writes from its config
+// then NMT start of all, and for each homed joint in turn (CiA 402 homing mode, §6.2.4):
+//   home       0x6060 = 6 (read back), 0x6098 = the method, the enable sequence, controlword bit 4
+//              (homing start) until the statusword reports bits 12 (homing attained) and 10 (target
+//              reached) on a TPDO1 sent after the start, within homing_timeout_us; disable voltage,
+//              0x6060 = 8, 0x6061 read back = 8
+// Absolute joints are not homed. A homed joint's drive is enabled for its homing only (no other
+// drive is), and is back in switch on disabled when the bring-up ends in kConfigured: methods 35
+// and 37 (the current position is home) move nothing; other methods move the joint.
+// A failure stops the bring-up in kFault; bring_up_fault() says which node, which object and the
+// abort code or what was read (describe_fault() writes it as text). A bring-up fault is not
+// cleared by fault_reset(): the bring-up starts again with start().
 // Non-blocking: receive() and transmit() once per tick. Static memory; bounded work per call.
 #pragma once
 
@@ -28,8 +50,17 @@
 #include "ntrfc/hal/canopen/sdo_client.hpp"
 #include "ntrfc/hal/clock.hpp"
 #include "ntrfc/hal/servo_amps.hpp"
+#include "ntrfc/hal/text.hpp"
 
 namespace ntrfc::hal {
+
+/// How a joint's position is known at power-up: an absolute encoder (no homing), or an
+/// incremental one homed by the drive during the bring-up (CiA 402 homing mode).
+enum class EncoderKind : std::uint8_t { kAbsolute = 0, kHomed };
+
+constexpr const char* to_string(EncoderKind k) { return k == EncoderKind::kHomed ? "homed" : "absolute"; }
+
+inline constexpr int kMaxExtraSdoWrites = 8;
 
 struct Cia402DriveConfig {
   std::uint8_t node = 1;
@@ -37,6 +68,15 @@ struct Cia402DriveConfig {
   /// Negative when the encoder counts against the joint's positive direction.
   double counts_per_rad = 1.0;
   std::int32_t zero_counts = 0;  ///< the encoder reading at joint angle 0
+  std::uint32_t vendor_id = 0;     ///< expected 0x1018 sub 1 (0: not checked)
+  std::uint32_t product_code = 0;  ///< expected 0x1018 sub 2 (0: not checked)
+  EncoderKind encoder = EncoderKind::kAbsolute;
+  /// 0x6098 for a homed joint (CiA 402: 35 and 37, the current position is home; 1..34 use the
+  /// limit or home switches and the index pulse, and move the joint).
+  std::int8_t homing_method = 37;
+  /// Written after the standard configuration, in order (index, subindex, value, size 1/2/4).
+  std::array<canopen::SdoWrite, kMaxExtraSdoWrites> extra_writes{};
+  int extra_write_count = 0;
 };
 
 struct Cia402MasterConfig {
@@ -44,6 +84,65 @@ struct Cia402MasterConfig {
   std::uint16_t heartbeat_producer_ms = 50;   ///< written to each drive's 0x1017
   std::uint32_t heartbeat_timeout_us = 200000;
   std::uint32_t response_timeout_us = 100000;  ///< boot-up, each SDO, each enable step
+  std::uint32_t homing_timeout_us = 30000000;  ///< one joint's homing: enable, homing attained
+};
+
+/// What a drive reported when it was identified (0 until read).
+struct DriveIdentity {
+  std::uint32_t device_type = 0;      ///< 0x1000
+  std::uint32_t vendor_id = 0;        ///< 0x1018 sub 1
+  std::uint32_t product_code = 0;     ///< 0x1018 sub 2
+  std::uint32_t supported_modes = 0;  ///< 0x6502
+};
+
+/// Why the bring-up stopped at a drive: the node, the object, and the abort code or what was read.
+struct BringUpFault {
+  enum class Reason : std::uint8_t {
+    kNone = 0,
+    kSdoAbort,       ///< abort_code
+    kSdoTimeout,
+    kNotCia402,      ///< read: 0x1000
+    kVendorId,       ///< read, expected
+    kProductCode,    ///< read, expected
+    kNoCsp,          ///< read: 0x6502
+    kNoHoming,       ///< read: 0x6502
+    kModeNotTaken,   ///< read: 0x6061, expected
+    kHomingTimeout,  ///< read: the last statusword
+    kHomingError,    ///< read: the statusword (bit 13)
+    kBadExtraWrite,  ///< read: the size
+  };
+  Reason reason = Reason::kNone;
+  std::uint8_t node = 0;
+  std::uint16_t index = 0;
+  std::uint8_t subindex = 0;
+  std::uint32_t abort_code = 0;
+  std::uint32_t read = 0;
+  std::uint32_t expected = 0;
+
+  /// One line, e.g. "node 3 0x60C2sub1: SDO abort 0x06090030 (value range exceeded)".
+  void describe(Text& out) const {
+    if (reason == Reason::kNone) return;
+    out.add("node ").num(node).add(" ").hex(index, 4).add("sub").num(subindex).add(": ");
+    switch (reason) {
+      case Reason::kSdoAbort: {
+        out.add("SDO abort ").hex(abort_code, 8);
+        const char* t = canopen::sdo_abort::to_string(abort_code);
+        if (t[0] != '\0') out.add(" (").add(t).add(")");
+        break;
+      }
+      case Reason::kSdoTimeout: out.add("no SDO reply"); break;
+      case Reason::kNotCia402: out.add("device type ").hex(read, 8).add(", not a CiA 402 drive (0x0192)"); break;
+      case Reason::kVendorId: out.add("vendor id ").hex(read, 8).add(", expected ").hex(expected, 8); break;
+      case Reason::kProductCode: out.add("product code ").hex(read, 8).add(", expected ").hex(expected, 8); break;
+      case Reason::kNoCsp: out.add("supported drive modes ").hex(read, 8).add(": no CSP (bit 7)"); break;
+      case Reason::kNoHoming: out.add("supported drive modes ").hex(read, 8).add(": no homing (bit 5)"); break;
+      case Reason::kModeNotTaken: out.add("mode of operation display ").num(read).add(", expected ").num(expected); break;
+      case Reason::kHomingTimeout: out.add("homing not attained in time (statusword ").hex(read, 4).add(")"); break;
+      case Reason::kHomingError: out.add("homing error (statusword ").hex(read, 4).add(")"); break;
+      case Reason::kBadExtraWrite: out.add("extra SDO write of ").num(read).add(" bytes (1, 2 or 4)"); break;
+      case Reason::kNone: break;
+    }
+  }
 };
 
 using MasterPhase = ServoPhase;
@@ -54,6 +153,7 @@ class Cia402Master {
  public:
   using SdoWrite = canopen::SdoWrite;
   static constexpr int kConfigWrites = canopen::kCspConfigWrites;
+  static constexpr int kNameCapacity = canopen::SdoClient::kUploadCapacity;
 
   /// `count`: the drives of the array this master runs (1..N).
   Cia402Master(CanBus& bus, const std::array<Cia402DriveConfig, N>& drives, const Cia402MasterConfig& cfg, const Clock& clock,
@@ -74,7 +174,15 @@ class Cia402Master {
   void start() {
     phase_ = MasterPhase::kWaitBootUp;
     fault_ = MasterFault::kNone;
-    for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)] = canopen::Drive402{};
+    fault_drive_ = -1;
+    record_ = BringUpFault{};
+    in_bring_up_ = true;
+    for (int i = 0; i < count_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      st_[k] = canopen::Drive402{};
+      identity_[k] = DriveIdentity{};
+      names_[k].fill('\0');
+    }
     heartbeats_.forget_boot_ups();
     since_us_ = now_us();
     bus_.send(cia301::nmt(cia301::NmtCommand::kResetCommunication, 0));
@@ -105,9 +213,10 @@ class Cia402Master {
 
   /// From kFault: clears the master's fault and resets the drives' faults (controlword 0x80 on a
   /// rising edge). Ends in kConfigured once every drive reports switch on disabled on fresh
-  /// TPDOs, or in kFault again (kResetTimeout, or the cause, if it is still there).
+  /// TPDOs, or in kFault again (kResetTimeout, or the cause, if it is still there). Not after a
+  /// fault of the bring-up (false): the drives were never fully configured; start() again.
   bool fault_reset() {
-    if (phase_ != MasterPhase::kFault || bus_.state() == CanBusState::kBusOff) return false;
+    if (phase_ != MasterPhase::kFault || bus_.state() == CanBusState::kBusOff || in_bring_up_) return false;
     phase_ = MasterPhase::kResetting;
     fault_ = MasterFault::kNone;
     fault_drive_ = -1;
@@ -134,9 +243,9 @@ class Cia402Master {
     CanFrame f;
     for (int guard = 0; guard < kMaxFramesPerPoll && bus_.receive(f); ++guard) handle(f, now);
     if (bus_.state() == CanBusState::kBusOff && phase_ != MasterPhase::kIdle) fail(MasterFault::kBusOff);
-    // Heartbeat consumer: every drive, once configured.
+    // Heartbeat consumer: every drive, once started (homing) or configured.
     if (phase_ == MasterPhase::kConfigured || phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kEnabled ||
-        phase_ == MasterPhase::kResetting) {
+        phase_ == MasterPhase::kResetting || (phase_ == MasterPhase::kConfiguring && stage_ == Stage::kHoming)) {
       const int lost = heartbeats_.lost(now, cfg_.heartbeat_timeout_us);
       if (lost >= 0) fail(MasterFault::kHeartbeatLost, lost);
     }
@@ -151,15 +260,15 @@ class Cia402Master {
       case MasterPhase::kWaitBootUp:
         if (heartbeats_.all_booted()) {
           phase_ = MasterPhase::kConfiguring;
-          cur_drive_ = 0;
-          cur_write_ = 0;
-          send_config_write(now);
+          stage_ = Stage::kIdentifyAndConfigure;
+          begin_drive(0, now);
         } else if (timed_out) {
           fail(MasterFault::kBootUpTimeout);
         }
         break;
       case MasterPhase::kConfiguring:
         configuring(now);
+        if (phase_ == MasterPhase::kConfiguring && stage_ == Stage::kHoming) cyclic_per_drive();
         break;
       case MasterPhase::kConfigured:
         cyclic(held_controlword_);
@@ -205,7 +314,20 @@ class Cia402Master {
   MasterPhase phase() const { return phase_; }
   MasterFault fault() const { return fault_; }
   int fault_drive() const { return fault_drive_; }
-  std::uint32_t sdo_abort_code() const { return sdo_.abort_code(); }
+  /// The abort code of the SDO transfer that failed the bring-up (0 if none did).
+  std::uint32_t sdo_abort_code() const { return record_.abort_code; }
+  /// In kFault, from a fault of the bring-up (which fault_reset() does not clear).
+  bool fault_in_bring_up() const { return phase_ == MasterPhase::kFault && in_bring_up_; }
+  /// Which node, object and value stopped the bring-up (reason kNone if nothing did).
+  const BringUpFault& bring_up_fault() const { return record_; }
+  /// The fault for a message: the fault, then the bring-up's record when there is one.
+  void describe_fault(Text& out) const {
+    out.add(to_string(fault_));
+    if (record_.reason != BringUpFault::Reason::kNone) {
+      out.add(": ");
+      record_.describe(out);
+    }
+  }
   std::uint16_t emcy_code() const { return emcy_code_; }
   std::uint16_t statusword(int i) const { return st_[static_cast<std::size_t>(i)].statusword; }
   double position_rad(int i) const {
@@ -216,15 +338,82 @@ class Cia402Master {
   std::int32_t target_counts(int i) const { return st_[static_cast<std::size_t>(i)].target_counts; }
   /// TPDO1s received from drive i so far.
   std::uint64_t tpdo_count(int i) const { return st_[static_cast<std::size_t>(i)].tpdos; }
+  /// Drive i's manufacturer device name (0x1008) as read at bring-up: at most kNameCapacity
+  /// characters (a longer name is cut), anything but printable ASCII shown as '?'; "" until read.
+  const char* device_name(int i) const { return names_[static_cast<std::size_t>(i)].data(); }
+  /// Drive i's device type, identity and supported modes as read at bring-up.
+  const DriveIdentity& identity(int i) const { return identity_[static_cast<std::size_t>(i)]; }
+  /// True once drive i has been homed in this bring-up.
+  bool homed(int i) const { return homed_[static_cast<std::size_t>(i)]; }
 
-  /// The configuration writes for drive i (CSP, interpolation period, PDO mapping and
-  /// communication with transmission type 1, heartbeat producer).
+  /// The standard configuration writes for drive i (heartbeat producer, CSP, interpolation
+  /// period, PDO mapping and communication with transmission type 1), before its extra writes.
   int config_writes(int i, std::array<SdoWrite, kConfigWrites>& w) const {
     return canopen::csp_config_writes(drives_[static_cast<std::size_t>(i)].node, cfg_.heartbeat_producer_ms, cfg_.period_ms, w);
   }
 
+  /// One step of a drive's bring-up: an SDO read (with what is checked of the value read), an
+  /// SDO write, or a wait on the drive's statusword while the cyclic frames run (homing).
+  struct Step {
+    enum class Kind : std::uint8_t { kRead, kWrite, kEnable, kHome, kDisable };
+    enum class Check : std::uint8_t { kNone, kDeviceType, kVendorId, kProductCode, kModes, kName, kEquals };
+    Kind kind = Kind::kRead;
+    Check check = Check::kNone;
+    std::uint16_t index = 0;
+    std::uint8_t subindex = 0;
+    std::uint8_t size = 0;
+    std::uint32_t value = 0;  ///< written, or expected (kEquals)
+  };
+  static constexpr int kMaxSteps = 5 + kConfigWrites + 1 + kMaxExtraSdoWrites;
+
+  /// Drive i's identification and configuration (homing = false) or its homing (true): the steps
+  /// in order, their number returned.
+  int bring_up_steps(int i, bool homing, std::array<Step, kMaxSteps>& s) const {
+    using K = typename Step::Kind;
+    using C = typename Step::Check;
+    const Cia402DriveConfig& d = drives_[static_cast<std::size_t>(i)];
+    int n = 0;
+    auto read = [&](std::uint16_t index, std::uint8_t sub, C check, std::uint32_t expected = 0) {
+      s[static_cast<std::size_t>(n++)] = Step{K::kRead, check, index, sub, 0, expected};
+    };
+    auto write = [&](const SdoWrite& w) { s[static_cast<std::size_t>(n++)] = Step{K::kWrite, C::kNone, w.index, w.subindex, w.size, w.value}; };
+    auto wait = [&](K k) { s[static_cast<std::size_t>(n++)] = Step{k, C::kNone, 0x6041, 0, 0, 0}; };
+    if (homing) {
+      write({0x6060, 0, 6, 1});  // homing mode
+      read(0x6061, 0, C::kEquals, 6);
+      write({0x6098, 0, static_cast<std::uint8_t>(d.homing_method), 1});
+      wait(K::kEnable);
+      wait(K::kHome);
+      wait(K::kDisable);
+      write({0x6060, 0, 8, 1});  // back to CSP
+      read(0x6061, 0, C::kEquals, 8);
+      return n;
+    }
+    read(0x1000, 0, C::kDeviceType);
+    read(0x1018, 1, C::kVendorId, d.vendor_id);
+    read(0x1018, 2, C::kProductCode, d.product_code);
+    read(0x6502, 0, C::kModes);
+    read(0x1008, 0, C::kName);
+    std::array<SdoWrite, kConfigWrites> w;
+    const int nw = config_writes(i, w);
+    for (int k = 0; k < nw; ++k) {
+      const SdoWrite& x = w[static_cast<std::size_t>(k)];
+      write(x);
+      if (x.index == 0x6060 && x.subindex == 0) read(0x6061, 0, C::kEquals, x.value);  // the mode taken
+    }
+    const int extra = d.extra_write_count < 0 ? 0 : d.extra_write_count > kMaxExtraSdoWrites ? kMaxExtraSdoWrites : d.extra_write_count;
+    for (int k = 0; k < extra; ++k) write(d.extra_writes[static_cast<std::size_t>(k)]);
+    return n;
+  }
+
  private:
   static constexpr int kMaxFramesPerPoll = 64 * (N > 0 ? N : 1);
+  static constexpr std::uint16_t kHomingStart = 0x10;       ///< controlword bit 4 in homing mode
+  static constexpr std::uint16_t kTargetReached = 0x0400;   ///< statusword bit 10
+  static constexpr std::uint16_t kHomingAttained = 0x1000;  ///< statusword bit 12
+  static constexpr std::uint16_t kHomingError = 0x2000;     ///< statusword bit 13
+
+  enum class Stage : std::uint8_t { kIdentifyAndConfigure, kHoming };
 
   static std::array<std::uint8_t, N> nodes_of(const std::array<Cia402DriveConfig, N>& d) {
     std::array<std::uint8_t, N> n{};
@@ -242,10 +431,19 @@ class Cia402Master {
 
   void fail(MasterFault why, int drive = -1) {
     if (phase_ == MasterPhase::kFault) return;
+    in_bring_up_ = phase_ == MasterPhase::kWaitBootUp || phase_ == MasterPhase::kConfiguring;
     phase_ = MasterPhase::kFault;
     fault_ = why;
     fault_drive_ = drive;
     command_all(static_cast<std::uint16_t>(cia402::Command::kQuickStop));
+  }
+  /// The bring-up stops at the current step of the current drive (false, for the caller to return).
+  bool refuse(MasterFault why, BringUpFault::Reason reason, std::uint32_t read = 0, std::uint32_t expected = 0,
+              std::uint32_t abort_code = 0) {
+    const Step& s = steps_[static_cast<std::size_t>(cur_step_)];
+    record_ = BringUpFault{reason, drives_[static_cast<std::size_t>(cur_drive_)].node, s.index, s.subindex, abort_code, read, expected};
+    fail(why, cur_drive_);
+    return false;
   }
 
   void handle(const CanFrame& f, std::uint64_t now) {
@@ -268,34 +466,138 @@ class Cia402Master {
     }
   }
 
-  void send_config_write(std::uint64_t now) {
-    std::array<SdoWrite, kConfigWrites> w;
-    config_writes(cur_drive_, w);
-    const SdoWrite& s = w[static_cast<std::size_t>(cur_write_)];
-    sdo_.download(drives_[static_cast<std::size_t>(cur_drive_)].node, s.index, s.subindex, s.value, s.size, now);
+  // ---- bring-up ---------------------------------------------------------------------------
+
+  /// Starts drive i's steps of the current stage.
+  void begin_drive(int i, std::uint64_t now) {
+    cur_drive_ = i;
+    cur_step_ = 0;
+    n_steps_ = bring_up_steps(i, stage_ == Stage::kHoming, steps_);
+    homing_since_us_ = now;
+    begin_step(now);
+  }
+
+  void begin_step(std::uint64_t now) {
+    const Step& s = steps_[static_cast<std::size_t>(cur_step_)];
+    const std::uint8_t node = drives_[static_cast<std::size_t>(cur_drive_)].node;
+    canopen::Drive402& d = st_[static_cast<std::size_t>(cur_drive_)];
+    step_since_us_ = now;
+    tpdos_at_step_ = d.tpdos;
+    switch (s.kind) {
+      case Step::Kind::kRead: sdo_.upload(node, s.index, s.subindex, now); break;
+      case Step::Kind::kWrite:
+        if (s.size != 1 && s.size != 2 && s.size != 4) {
+          refuse(MasterFault::kBadDriveConfig, BringUpFault::Reason::kBadExtraWrite, s.size);
+          return;
+        }
+        sdo_.download(node, s.index, s.subindex, s.value, s.size, now);
+        break;
+      case Step::Kind::kEnable: d.step_to_enable(); break;
+      case Step::Kind::kHome: d.controlword = static_cast<std::uint16_t>(cia402::Command::kEnableOperation) | kHomingStart; break;
+      case Step::Kind::kDisable: d.controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage); break;
+    }
+  }
+
+  /// True once the current step is done (false: waiting, or failed).
+  bool step_done(std::uint64_t now) {
+    const Step& s = steps_[static_cast<std::size_t>(cur_step_)];
+    canopen::Drive402& d = st_[static_cast<std::size_t>(cur_drive_)];
+    using R = BringUpFault::Reason;
+    if (s.kind == Step::Kind::kRead || s.kind == Step::Kind::kWrite) {
+      switch (sdo_.poll(now, cfg_.response_timeout_us)) {
+        case canopen::SdoClient::Status::kAborted: return refuse(MasterFault::kSdoAbort, R::kSdoAbort, 0, 0, sdo_.abort_code());
+        case canopen::SdoClient::Status::kTimedOut: return refuse(MasterFault::kSdoTimeout, R::kSdoTimeout);
+        case canopen::SdoClient::Status::kDone: break;
+        default: return false;
+      }
+      return s.kind == Step::Kind::kWrite || check_read(s);
+    }
+    bool homing_late = now - homing_since_us_ > cfg_.homing_timeout_us;
+    switch (s.kind) {
+      case Step::Kind::kEnable:
+        if (d.enabled()) return true;
+        d.step_to_enable();
+        break;
+      case Step::Kind::kHome:
+        if (d.tpdos < tpdos_at_step_ + 2) break;  // a TPDO1 that answers a SYNC after the start
+        if (d.statusword & kHomingError) return refuse(MasterFault::kHomingFailed, R::kHomingError, d.statusword);
+        if ((d.statusword & (kHomingAttained | kTargetReached)) == (kHomingAttained | kTargetReached)) {
+          homed_[static_cast<std::size_t>(cur_drive_)] = true;
+          return true;
+        }
+        break;
+      case Step::Kind::kDisable:
+        if (d.tpdos >= tpdos_at_step_ + 2 && d.state() == cia402::State::kSwitchOnDisabled) return true;
+        if (now - step_since_us_ > cfg_.response_timeout_us) homing_late = true;
+        break;
+      default: break;
+    }
+    return homing_late ? refuse(MasterFault::kHomingFailed, R::kHomingTimeout, d.statusword) : false;
+  }
+
+  /// Checks a value read; refuses the drive (false) if it is not the one expected.
+  bool check_read(const Step& s) {
+    const std::size_t k = static_cast<std::size_t>(cur_drive_);
+    const Cia402DriveConfig& cfg = drives_[k];
+    const std::uint32_t v = sdo_.value();
+    using C = typename Step::Check;
+    using R = BringUpFault::Reason;
+    switch (s.check) {
+      case C::kDeviceType:
+        identity_[k].device_type = v;
+        if ((v & 0xFFFFu) != 402u) return refuse(MasterFault::kDeviceRefused, R::kNotCia402, v, 402u);
+        break;
+      case C::kVendorId:
+        identity_[k].vendor_id = v;
+        if (cfg.vendor_id != 0 && v != cfg.vendor_id) return refuse(MasterFault::kDeviceRefused, R::kVendorId, v, cfg.vendor_id);
+        break;
+      case C::kProductCode:
+        identity_[k].product_code = v;
+        if (cfg.product_code != 0 && v != cfg.product_code)
+          return refuse(MasterFault::kDeviceRefused, R::kProductCode, v, cfg.product_code);
+        break;
+      case C::kModes:
+        identity_[k].supported_modes = v;
+        if (!(v & 0x80u)) return refuse(MasterFault::kDeviceRefused, R::kNoCsp, v);
+        if (cfg.encoder == EncoderKind::kHomed && !(v & 0x20u)) return refuse(MasterFault::kDeviceRefused, R::kNoHoming, v);
+        break;
+      case C::kName: keep_name(k); break;
+      case C::kEquals:  // 0x6061 is INTEGER8: its byte
+        if ((v & 0xFFu) != (s.value & 0xFFu)) return refuse(MasterFault::kDeviceRefused, R::kModeNotTaken, v & 0xFFu, s.value);
+        break;
+      case C::kNone: break;
+    }
+    return true;
+  }
+
+  void keep_name(std::size_t k) {
+    std::array<char, kNameCapacity + 1>& name = names_[k];
+    name.fill('\0');
+    const std::uint8_t* p = sdo_.data();
+    for (int i = 0; i < sdo_.size() && i < kNameCapacity && p[i] != 0; ++i)
+      name[static_cast<std::size_t>(i)] = p[i] >= 0x20 && p[i] < 0x7F ? static_cast<char>(p[i]) : '?';
   }
 
   void configuring(std::uint64_t now) {
-    switch (sdo_.poll(now, cfg_.response_timeout_us)) {
-      case canopen::SdoClient::Status::kAborted: return fail(MasterFault::kSdoAbort, cur_drive_);
-      case canopen::SdoClient::Status::kTimedOut: return fail(MasterFault::kSdoTimeout, cur_drive_);
-      case canopen::SdoClient::Status::kDone: break;
-      default: return;
+    if (!step_done(now)) return;
+    if (++cur_step_ < n_steps_) return begin_step(now);
+    // The drive's steps are done: the next drive, NMT start, the next homed joint, or configured.
+    if (stage_ == Stage::kIdentifyAndConfigure && cur_drive_ + 1 < count_) return begin_drive(cur_drive_ + 1, now);
+    if (stage_ == Stage::kIdentifyAndConfigure) {
+      bus_.send(cia301::nmt(cia301::NmtCommand::kStart, 0));
+      for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
+      heartbeats_.watch_from(now);  // heartbeats are watched from here on
+      stage_ = Stage::kHoming;
+      cur_drive_ = -1;
     }
-    std::array<SdoWrite, kConfigWrites> w;
-    if (++cur_write_ == config_writes(cur_drive_, w)) {
-      cur_write_ = 0;
-      if (++cur_drive_ == count_) {
-        bus_.send(cia301::nmt(cia301::NmtCommand::kStart, 0));
-        phase_ = MasterPhase::kConfigured;
-        held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
-        for (int i = 0; i < count_; ++i) st_[static_cast<std::size_t>(i)].controlword = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
-        heartbeats_.watch_from(now);  // heartbeats are watched from here on
-        return;
-      }
-    }
-    send_config_write(now);
+    for (int i = cur_drive_ + 1; i < count_; ++i)
+      if (drives_[static_cast<std::size_t>(i)].encoder == EncoderKind::kHomed) return begin_drive(i, now);
+    phase_ = MasterPhase::kConfigured;
+    in_bring_up_ = false;
+    held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
   }
+
+  // ---- cyclic -----------------------------------------------------------------------------
 
   void hold(cia402::Command cw) {
     if (phase_ == MasterPhase::kEnabled || phase_ == MasterPhase::kEnabling || phase_ == MasterPhase::kConfigured) {
@@ -342,13 +644,22 @@ class Cia402Master {
   canopen::SdoClient sdo_;
   std::array<std::uint8_t, N> nodes_;
   std::array<canopen::Drive402, N> st_{};
+  std::array<DriveIdentity, N> identity_{};
+  std::array<std::array<char, kNameCapacity + 1>, N> names_{};
+  std::array<bool, N> homed_{};
   MasterPhase phase_ = MasterPhase::kIdle;
   MasterFault fault_ = MasterFault::kNone;
   int fault_drive_ = -1;
+  BringUpFault record_{};
+  bool in_bring_up_ = false;  ///< the fault (if any) stopped the bring-up
   std::uint16_t emcy_code_ = 0;
   std::uint64_t since_us_ = 0;  ///< when the phase's current wait began
   std::uint16_t held_controlword_ = static_cast<std::uint16_t>(cia402::Command::kDisableVoltage);
-  int cur_drive_ = 0, cur_write_ = 0;
+  // The bring-up's place: the stage, the drive, its steps and the current one.
+  Stage stage_ = Stage::kIdentifyAndConfigure;
+  int cur_drive_ = 0, cur_step_ = 0, n_steps_ = 0;
+  std::array<Step, kMaxSteps> steps_{};
+  std::uint64_t step_since_us_ = 0, homing_since_us_ = 0, tpdos_at_step_ = 0;
 };
 
 }  // namespace ntrfc::hal

@@ -208,6 +208,23 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
     return -1;
   }
 
+  /// The fault, its joint, and where the bring-up stopped (node, object, abort code or value
+  /// read), e.g. "SDO abort (joint 2): node 3 0x60C2sub1: SDO abort 0x06090030 (value range exceeded)".
+  void describe_error(Text& out) const override {
+    ServoAmplifiers<Scalar, N>::describe_error(out);
+    for (int b = 0; b < n_buses_; ++b) {
+      const Cia402Master<N>& m = master(b);
+      if (m.phase() != ServoPhase::kFault || m.bring_up_fault().reason == BringUpFault::Reason::kNone) continue;
+      out.add(": ");
+      m.bring_up_fault().describe(out);
+      return;
+    }
+  }
+
+  /// Joint j's drive's manufacturer device name (0x1008) as read at bring-up ("" until read).
+  const char* device_name(int j) const { return master_of(j).device_name(slot_of(j)); }
+  const DriveIdentity& identity(int j) const { return master_of(j).identity(slot_of(j)); }
+
   int buses() const { return n_buses_; }
   /// Bus b's master (0 <= b < buses()).
   const Cia402Master<N>& master(int b) const { return *masters_[static_cast<std::size_t>(b)]; }

@@ -19,10 +19,12 @@ struct SdoWrite {
   std::uint8_t size;
 };
 
-inline constexpr int kCspConfigWrites = 17;
+inline constexpr int kCspConfigWrites = 18;
 
 /// The configuration writes for one drive, in order: heartbeat producer, CSP, the interpolation
-/// period, the PDO mapping and communication (TPDO1 with transmission type 1: every SYNC).
+/// period, the PDO mapping and communication (RPDO1 and TPDO1 with transmission type 1: RPDO1's
+/// target is taken at the next SYNC, TPDO1 is sent at every SYNC; a drive left at its default
+/// RPDO type 0xFF would take each target the moment it arrives, not with the other drives).
 inline int csp_config_writes(std::uint8_t node, std::uint16_t heartbeat_producer_ms, std::uint8_t period_ms,
                              std::array<SdoWrite, kCspConfigWrites>& w) {
   const std::uint32_t n8 = node;
@@ -36,6 +38,7 @@ inline int csp_config_writes(std::uint8_t node, std::uint16_t heartbeat_producer
   w[n++] = {0x1600, 1, 0x60400010u, 4};                    // controlword, 16 bit
   w[n++] = {0x1600, 2, 0x607A0020u, 4};                    // target position, 32 bit
   w[n++] = {0x1600, 0, 2, 1};
+  w[n++] = {0x1400, 2, 1, 1};                              // transmission type 1: at the SYNC
   w[n++] = {0x1400, 1, 0x00000200u + n8, 4};               // RPDO1 on
   w[n++] = {0x1800, 1, 0x80000180u + n8, 4};               // TPDO1 off while mapping
   w[n++] = {0x1A00, 0, 0, 1};
