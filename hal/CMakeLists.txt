@@ -51,3 +51,16 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   target_link_libraries(ntrfc_socketcan PUBLIC ntrfc_hal)
   target_compile_options(ntrfc_socketcan PRIVATE -Wall -Wextra -Wshadow -Wconversion)
 endif()
+
+# CiA 306 EDS files (INI, read with Debian's libinih-dev, found through pkg-config): the drives'
+# extra SDO writes checked against the drive's data sheet. Host code of the build machine only:
+# not the firmware, not bare metal, and not the cross builds (no libinih for their targets here);
+# the preset `sim` does not need it either (tools/setup lists it in the group `all`).
+if(NTRFC_HOST_TOOLS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+  add_library(ntrfc_eds STATIC src/canopen/eds.cpp)
+  add_library(ntrfc::eds ALIAS ntrfc_eds)
+  target_link_libraries(ntrfc_eds PUBLIC ntrfc_hal PRIVATE PkgConfig::INIH)
+  target_compile_options(ntrfc_eds PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+endif()

@@ -90,6 +90,11 @@ if(NTRFC_HOST_TOOLS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/cli_bad_input_6dof.sh $<TARGET_FILE:ntrfc-6dof>
                    ${PROJECT_SOURCE_DIR}/host-sim/scenarios)
 
+  # CiA 306 EDS files (libinih): the example EDS of the emulated drive against the emulator, and
+  # the checks of extra SDO writes.
+  ntrfc_test(test_eds LIBS ntrfc::eds SOURCES hal/test_eds.cpp)
+  target_include_directories(test_eds PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
+
   # A capture of a CANopen bring-up, decoded by tshark as CANopen.
   add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
   target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)

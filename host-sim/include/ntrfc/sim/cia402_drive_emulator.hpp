@@ -4,11 +4,12 @@
 // heartbeat producer, the 402 state machine (cia402.hpp's table), CSP and homing.
 //
 // Objects (board/merlin-linux/eds/ntrfc_emulated_drive.eds describes them): 0x1000 device type,
-// 0x1008 device name (longer than 4 bytes: a segmented upload), 0x1017 heartbeat producer, 0x1018
-// identity (sub 1..4), 0x1400 / 0x1600 RPDO1, 0x1800 / 0x1A00 TPDO1, 0x6040 controlword, 0x6041
-// statusword, 0x6060 / 0x6061 modes of operation (the display mirrors 0x6060), 0x6064 position
-// actual, 0x607A target position, 0x607C home offset, 0x6098 homing method, 0x60C2 interpolation
-// period, 0x6502 supported drive modes; the identity, the modes and the name are configurable.
+// 0x1001 error register, 0x1008 device name (longer than 4 bytes: a segmented upload), 0x1017
+// heartbeat producer, 0x1018 identity (sub 1..4), 0x1400 / 0x1600 RPDO1, 0x1800 / 0x1A00 TPDO1,
+// 0x6040 controlword, 0x6041 statusword, 0x6060 / 0x6061 modes of operation (the display mirrors
+// 0x6060), 0x6064 position actual, 0x607A target position, 0x607C home offset, 0x6098 homing
+// method, 0x60C2 interpolation period, 0x6502 supported drive modes; the identity, the modes and
+// the name are configurable.
 //
 // RPDO1 (controlword, target) is taken as its transmission type 0x1400 sub 2 says: 1..240, at
 // the next SYNC (synchronous); 0xFE / 0xFF (the default), the moment it arrives. The state
@@ -56,6 +57,7 @@ class Cia402DriveEmulator {
   Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node, Identity id) : bus_(bus), node_(node), name_(std::move(id.name)) {
     const Access ro = Access::kRo, rw = Access::kRw;
     entry(0x1000, 0, id.device_type, 4, ro);
+    entry(0x1001, 0, 0, 1, ro);  // error register
     entry(0x1017, 0, 0, 2, rw);
     entry(0x1018, 0, 4, 1, ro);
     entry(0x1018, 1, id.vendor_id, 4, ro);
@@ -78,8 +80,8 @@ class Cia402DriveEmulator {
     entry(0x607C, 0, 0, 4, rw);
     entry(0x6098, 0, 0, 1, rw);
     entry(0x60C2, 0, 2, 1, ro);
-    entry(0x60C2, 1, 0, 1, rw);
-    entry(0x60C2, 2, 0, 1, rw);
+    entry(0x60C2, 1, 1, 1, rw);     // 1 ...
+    entry(0x60C2, 2, 0xFD, 1, rw);  // ... x 10^-3 s
     entry(0x6502, 0, id.supported_modes, 4, ro);
   }
 
@@ -277,7 +279,8 @@ class Cia402DriveEmulator {
       const auto it = od_.find({index, sub});
       if (it == od_.end()) {
         std::uint32_t v;
-        return sdo_abort(index, sub, read_value(index, sub, v) ? 0x06010002u : 0x06020000u);
+        const bool exists = read_value(index, sub, v) || (index == 0x1008 && sub == 0);
+        return sdo_abort(index, sub, exists ? 0x06010002u : 0x06020000u);
       }
       if (it->second.access == Access::kRo) return sdo_abort(index, sub, 0x06010002u);  // read only
       if (it->second.size != size) return sdo_abort(index, sub, 0x06070010u);           // length
