@@ -9,4 +9,8 @@ target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
 
 add_executable(ntrfc-board src/main.cpp)
 target_link_libraries(ntrfc-board PRIVATE ntrfc_board_linux ntrfc::socketcan ntrfc::can_log)
+if(TARGET ntrfc::config_eds)  # the drives' EDS files checked at start (host builds with libinih)
+  target_link_libraries(ntrfc-board PRIVATE ntrfc::config_eds)
+  target_compile_definitions(ntrfc-board PRIVATE NTRFC_HAVE_EDS=1)
+endif()
 target_compile_options(ntrfc-board PRIVATE -Wall -Wextra -Wshadow)

@@ -28,6 +28,13 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
     c.joints[j].gear_ratio = layout.joints[j].gear_ratio;
     c.joints[j].direction = layout.joints[j].direction;
     c.joints[j].zero_counts = layout.joints[j].zero_counts;
+    // What the drives are and what else they are told at bring-up.
+    c.joints[j].vendor_id = layout.joints[j].vendor_id;
+    c.joints[j].product_code = layout.joints[j].product_code;
+    c.joints[j].incremental = layout.joints[j].incremental;
+    c.joints[j].homing_method = layout.joints[j].homing_method;
+    c.joints[j].sdo_writes = layout.joints[j].sdo_writes;
+    c.joints[j].eds = layout.joints[j].eds;
   }
   c.heartbeat_producer_ms = layout.heartbeat_producer_ms;
   c.heartbeat_timeout_ms = layout.heartbeat_timeout_ms;

@@ -9,6 +9,9 @@
 
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/config/bus_load.hpp"
+#ifdef NTRFC_HAVE_EDS
+#include "ntrfc/config/eds_check.hpp"
+#endif
 #include "ntrfc/sim/can_lab_6dof.hpp"
 #include "ntrfc/sim/run_6dof.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
@@ -148,3 +151,54 @@ TEST(Sim6OverCan, FliesThroughTheWristSingularity) {
               can.q_final_rad[4] * 57.2958, ip.q_final_rad[4] * 57.2958, can.max_joint_rate_rad_s, ip.max_joint_rate_rad_s,
               can.max_rate_step_rad_s, ip.max_rate_step_rad_s);
 }
+
+// Bring-up fit for real drives, through the board config: each drive's identity checked (a
+// mismatch refuses the node by id), an incremental encoder homed (CiA 402 method 37) or refused
+// without a homing method, the extra SDO writes sent and checked against the drive's EDS.
+TEST(CanLab6BringUp, AnIdentityMismatchRefusesTheNodeById) {
+  const Scenario6 s = scenario("6dof_corner.toml");
+  CanLab6 lab(s, layout("merlin_3bus.toml", {"joint[2].product_code=0x999"}));
+  EXPECT_NE(lab.error().find("node 3"), std::string::npos) << lab.error();
+  EXPECT_NE(lab.error().find("0x00000999"), std::string::npos) << lab.error();
+  EXPECT_FALSE(lab.station().started());
+}
+
+TEST(CanLab6BringUp, AnIncrementalJointIsHomedOrRefused) {
+  const auto refused = config::load_board_config(layout_path("merlin_3bus.toml"), {"joint[1].encoder=\"incremental\""});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.error.find("joint[1].homing_method: an incremental encoder needs homing"), std::string::npos) << refused.error;
+  const Scenario6 s = scenario("6dof_corner.toml");
+  CanLab6 lab(s, layout("merlin_3bus.toml", {"joint[1].encoder=\"incremental\"", "joint[1].homing_method=37"}));
+  ASSERT_EQ(lab.error(), "");
+  EXPECT_TRUE(lab.board().amps().homed(1));
+  EXPECT_FALSE(lab.board().amps().homed(0));  // absolute: not homed
+  for (int k = 0; k < 100; ++k) lab.tick();
+  EXPECT_EQ(lab.board().phase(), board::BoardPhase::kRunning);
+}
+
+TEST(CanLab6BringUp, TheDrivesReportTheirNamesAndTakeTheExtraWrites) {
+  const Scenario6 s = scenario("6dof_corner.toml");
+  CanLab6 lab(s, layout("merlin_3bus.toml", {"joint[3].sdo_writes=[0x607C, 0, 4, 1234]"}));
+  ASSERT_EQ(lab.error(), "");
+  for (int j = 0; j < 6; ++j) EXPECT_STREQ(lab.board().amps().device_name(j), "NTRFC emulated CiA 402 drive") << j;
+  EXPECT_EQ(lab.station().drive(3).object(0x607C, 0), 1234u);   // the extra write reached node 4
+  EXPECT_EQ(lab.station().drive(0).object(0x1400, 2), 1u);      // RPDO1 applied at the SYNC
+  EXPECT_EQ(lab.station().drive(5).object(0x6061, 0), 8u);      // CSP, read back
+}
+
+#ifdef NTRFC_HAVE_EDS
+TEST(CanLab6BringUp, ExtraWritesAreCheckedAgainstTheDrivesEds) {
+  EXPECT_EQ(config::check_drive_eds(layout("merlin_3bus.toml")), "");
+  struct Case {
+    const char* write;
+    const char* expect;
+  };
+  for (const Case& c : {Case{"[0x6041, 0, 2, 0]", "[6041sub0]"}, Case{"[0x2000, 0, 4, 1]", "[2000sub0]"},
+                        Case{"[0x607C, 0, 2, 1]", "[607Csub0]"}}) {
+    const std::string e = config::check_drive_eds(layout("merlin_3bus.toml", {std::string("joint[0].sdo_writes=") + c.write}));
+    EXPECT_NE(e.find("merlin_3bus.toml: joint[0].eds: "), std::string::npos) << e;
+    EXPECT_NE(e.find(c.expect), std::string::npos) << c.write << " -> " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos);
+  }
+}
+#endif

@@ -34,6 +34,9 @@
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
 #include "ntrfc/config/cli.hpp"
+#ifdef NTRFC_HAVE_EDS
+#include "ntrfc/config/eds_check.hpp"
+#endif
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/clock.hpp"
@@ -176,6 +179,21 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
     xdot(a) = b.xdot_C(a);
     F_expect(a) = b.k_F(a) != 0 ? b.xdot_C(a) / b.k_F(a) : 0.0;
   }
+  // What each drive said it is at bring-up (0x1000, 0x1018, 0x1008).
+  json drives = json::array();
+  for (int j = 0; j < Board::kJoints; ++j) {
+    const auto id = b.amps().identity(j);
+    drives.push_back({{"joint", cfg.joints[static_cast<std::size_t>(j)].name},
+                      {"node", cfg.joints[static_cast<std::size_t>(j)].node},
+                      {"device_type", id.device_type},
+                      {"vendor_id", id.vendor_id},
+                      {"product_code", id.product_code},
+                      {"name", b.amps().device_name(j)}});
+    if (!json_out)
+      std::fprintf(stderr, "ntrfc-board: joint %s: node %d \"%s\" vendor 0x%08X product 0x%08X\n",
+                   cfg.joints[static_cast<std::size_t>(j)].name.c_str(), cfg.joints[static_cast<std::size_t>(j)].node, b.amps().device_name(j),
+                   static_cast<unsigned>(id.vendor_id), static_cast<unsigned>(id.product_code));
+  }
   if (json_out) {
     const json o{{"phase", hal::to_string(b.phase())},
                  {"fault", b.fault_reason()},
@@ -195,6 +213,7 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
                  {"F_M_mean_last_500", Board::kCart == 1 ? (std::isfinite(mean_f) ? json(mean_f) : json(nullptr)) : vec_json(F_mean)},
                  {"F_expected", Board::kCart == 1 ? json(expected) : vec_json(F_expect)},
                  {"bus_loads", bus_loads_json(loads)},
+                 {"drives", drives},
                  {"frames_logged", logged},
                  {"frames_log_dropped", log_dropped},
                  {"supervisor", to_string(b.supervisor().state())},
@@ -250,6 +269,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   const config::BoardConfig& cfg = load.config;
+#ifdef NTRFC_HAVE_EDS
+  const std::string eds_error = config::check_drive_eds(cfg);
+  if (!eds_error.empty()) {
+    std::fprintf(stderr, "ntrfc-board: %s\n", eds_error.c_str());
+    return 2;
+  }
+#endif
 
   // One socket per device and bus, on the bus's interface, each filtered to its identifiers: the
   // amplifiers' on every bus that has drives (one CANopen master and SYNC each), the F/T sensor's,

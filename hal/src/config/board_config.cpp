@@ -96,6 +96,16 @@ Schema<JointConfig> joint_schema() {
   s.number("", "min", &JointConfig::min, "rad or m", Range::closed(-1e3, 1e3), "position limit, low").default_note = arms;
   s.number("", "max", &JointConfig::max, "rad or m", Range::closed(-1e3, 1e3), "position limit, high").default_note = arms;
   s.number("", "max_rate", &JointConfig::max_rate, "rad/s or m/s", Range::closed(1e-9, 1e3), "rate limit").default_note = arms;
+  s.integer("", "vendor_id", &JointConfig::vendor_id, 0, 0xFFFFFFFFLL, "", "the drive's vendor id (0x1018 sub 1) it must report; 0: not checked");
+  s.integer("", "product_code", &JointConfig::product_code, 0, 0xFFFFFFFFLL, "", "the drive's product code (0x1018 sub 2); 0: not checked");
+  s.choice_at("", "encoder", {"absolute", "incremental"}, [](JointConfig& j, int i) { j.incremental = i == 1; },
+              [](const JointConfig& j) { return j.incremental ? 1 : 0; },
+              "an incremental encoder must be homed at bring-up (joint.homing_method)");
+  s.integer("", "homing_method", &JointConfig::homing_method, 0, 37, "",
+            "CiA 402 homing method (0x6098) of an incremental encoder: 35 or 37 take the position at bring-up as home; 0: none");
+  s.list("", "sdo_writes", &JointConfig::sdo_writes, 4 * 8, "", Range::closed(0, 4294967295.0),
+         "extra SDO writes after the standard configuration, four numbers each: index, subindex, size (1, 2 or 4 bytes), value");
+  s.text("", "eds", &JointConfig::eds, "the drive's EDS file (CiA 306), relative to this file: sdo_writes are checked against it");
   return s;
 }
 
@@ -165,6 +175,19 @@ std::string validate(const BoardConfig& c) {
     if (j.prismatic && !(j.screw_lead_m > 0)) return sec + ".screw_lead: missing (a prismatic joint needs its screw lead)";
     if (j.direction == 0) return sec + ".direction: must be 1 or -1";
     if (!(j.min < j.max)) return sec + ".min: must be below " + sec + ".max (" + fmt(j.max) + ")";
+    if (j.incremental && j.homing_method == 0)
+      return sec + ".homing_method: an incremental encoder needs homing (CiA 402 method 35 or 37, or a switch method 1..34)";
+    if (j.sdo_writes.size() % 4 != 0)
+      return sec + ".sdo_writes: four numbers a write (index, subindex, size, value); got " + std::to_string(j.sdo_writes.size());
+    for (std::size_t w = 0; w + 3 < j.sdo_writes.size(); w += 4) {
+      const double index = j.sdo_writes[w], sub = j.sdo_writes[w + 1], size = j.sdo_writes[w + 2], value = j.sdo_writes[w + 3];
+      const std::string at = sec + ".sdo_writes: write " + std::to_string(w / 4) + ": ";
+      if (index != std::floor(index) || index < 0x1000 || index > 0xFFFF) return at + "the index must be a whole number in 0x1000..0xFFFF";
+      if (sub != std::floor(sub) || sub > 255) return at + "the subindex must be a whole number in 0..255";
+      if (size != 1 && size != 2 && size != 4) return at + "the size must be 1, 2 or 4 bytes";
+      if (value != std::floor(value) || value >= std::ldexp(1.0, 8 * static_cast<int>(size)))
+        return at + "the value must be a whole number that fits " + std::to_string(static_cast<int>(size)) + " bytes";
+    }
     if (!nodes.insert(j.node).second) return sec + ".node: node id " + std::to_string(j.node) + " is used by another joint";
     // The joint's range must fit in the amplifier's 32-bit position.
     const double reach = std::fmax(std::fabs(j.min), std::fabs(j.max)) * std::fabs(j.counts_per_unit()) +

@@ -193,8 +193,18 @@ class CanBoard {
     for (int i = 0; i < kJoints && i < static_cast<int>(c.joints.size()); ++i) {
       const config::JointConfig& jc = c.joints[static_cast<std::size_t>(i)];
       const int bus = c.joint_bus(i);
-      j[static_cast<std::size_t>(i)] = {bus >= 0 && bus < kMaxBuses ? b.amps[static_cast<std::size_t>(bus)] : nullptr,
-                                        hal::Cia402DriveConfig{jc.node, jc.counts_per_unit(), jc.zero_counts}};
+      hal::Cia402DriveConfig d{jc.node, jc.counts_per_unit(), jc.zero_counts};
+      d.vendor_id = jc.vendor_id;
+      d.product_code = jc.product_code;
+      d.encoder = jc.incremental ? hal::EncoderKind::kHomed : hal::EncoderKind::kAbsolute;
+      if (jc.incremental) d.homing_method = static_cast<std::int8_t>(jc.homing_method);
+      for (int w = 0; w < jc.sdo_write_count() && w < hal::kMaxExtraSdoWrites; ++w) {
+        const double* v = &jc.sdo_writes[static_cast<std::size_t>(4 * w)];
+        d.extra_writes[static_cast<std::size_t>(w)] = {static_cast<std::uint16_t>(v[0]), static_cast<std::uint8_t>(v[1]),
+                                                       static_cast<std::uint32_t>(v[3]), static_cast<std::uint8_t>(v[2])};
+        d.extra_write_count = w + 1;
+      }
+      j[static_cast<std::size_t>(i)] = {bus >= 0 && bus < kMaxBuses ? b.amps[static_cast<std::size_t>(bus)] : nullptr, d};
     }
     return j;
   }

@@ -42,6 +42,14 @@ struct JointConfig {
   std::int32_t zero_counts = 0;     ///< encoder reading at joint position 0
   double min = kNaN, max = kNaN;    ///< position limits (rad or m)
   double max_rate = kNaN;           ///< rate limit (rad/s or m/s)
+  // Bring-up (hal/canopen/cia402_master.hpp): what the drive must be, and what else it is told.
+  std::uint32_t vendor_id = 0;      ///< expected 0x1018 sub 1 (0: not checked)
+  std::uint32_t product_code = 0;   ///< expected 0x1018 sub 2 (0: not checked)
+  bool incremental = false;         ///< the encoder: incremental (homed at bring-up) or absolute
+  int homing_method = 0;            ///< CiA 402 0x6098 for an incremental encoder (35 or 37: here is home)
+  std::vector<double> sdo_writes;   ///< extra SDO writes, four numbers each: index, sub, size (1, 2, 4), value
+  std::string eds;                  ///< the drive's EDS (CiA 306), relative to the config's folder: checks sdo_writes
+  int sdo_write_count() const { return static_cast<int>(sdo_writes.size() / 4); }
 
   /// Encoder counts per joint unit (rad or m), signed by direction.
   double counts_per_unit() const;

@@ -224,6 +224,8 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
   /// Joint j's drive's manufacturer device name (0x1008) as read at bring-up ("" until read).
   const char* device_name(int j) const { return master_of(j).device_name(slot_of(j)); }
   const DriveIdentity& identity(int j) const { return master_of(j).identity(slot_of(j)); }
+  /// Joint j's drive was homed at bring-up (an incremental encoder).
+  bool homed(int j) const { return master_of(j).homed(slot_of(j)); }
 
   int buses() const { return n_buses_; }
   /// Bus b's master (0 <= b < buses()).
