@@ -24,11 +24,6 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_executable(ntrfc-1p src/main_1p.cpp)
   target_link_libraries(ntrfc-1p PRIVATE ntrfc_sim)
   target_compile_options(ntrfc-1p PRIVATE -Wall -Wextra -Wshadow)
-
-  # The 1P laboratory on a CAN interface, for ntrfc-board (Linux: SocketCAN).
-  add_executable(ntrfc-sim src/main_sim.cpp)
-  target_link_libraries(ntrfc-sim PRIVATE ntrfc_station ntrfc::socketcan)
-  target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
 endif()
 
 # The 6-dof laboratory on MuJoCo (Debian's libmujoco-dev; desktop builds only).
@@ -54,6 +49,11 @@ if(NOT CMAKE_CROSSCOMPILING)
     src/run_6dof_can.cpp)
   target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board)
   target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
+
+  # The laboratories (1P, or an arm) on CAN interfaces, for ntrfc-board (Linux: SocketCAN).
+  add_executable(ntrfc-sim src/main_sim.cpp)
+  target_link_libraries(ntrfc-sim PRIVATE ntrfc_station6 ntrfc::socketcan)
+  target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
 
   add_executable(ntrfc-6dof src/main_6dof.cpp)
   target_link_libraries(ntrfc-6dof PRIVATE ntrfc_station6)

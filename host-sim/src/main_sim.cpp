@@ -1,14 +1,17 @@
-// ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against.
+// ntrfc-sim: the laboratory on real CAN interfaces, for ntrfc-board to run against.
 //
 //   ntrfc-sim --board BOARD.toml --scenario SCENARIO.toml [--can IFACE] [--idle-timeout S] [--json]
 //
-// The amplifier, the F/T sensor and the operator's station (Station1P) answer on the interfaces of
-// the buses the board config puts them on (--can IFACE: all of them on IFACE), each on its own
-// filtered socket. The plant advances one
-// control period per SYNC. Exits 0 once the board has shut the drive down (NMT stop), 1 if no
-// frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
+// The board config's model picks the laboratory: the 1P device (Station1P: its amplifier, the F/T
+// sensor, the operator's station; a 1P scenario) or an arm (Station6: the MuJoCo arm behind six
+// drive emulators, the F/T emulator on its wrist sensor, the operator's station; a 6-dof scenario,
+// e.g. host-sim/scenarios/6dof_corner.toml). Each device answers on the interface of the bus the
+// board config puts it on (--can IFACE: all of them on IFACE), on its own filtered socket. The
+// plant advances one control period per SYNC. Exits 0 once the board has shut the drives down (NMT
+// stop), 1 if no frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
 #include <poll.h>
 
+#include <array>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -21,11 +24,115 @@
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
+#include "ntrfc/sim/scenario_6dof.hpp"
 #include "ntrfc/sim/station_1p.hpp"
+#include "ntrfc/sim/station_6dof.hpp"
 
 namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
+
+constexpr std::uint32_t kStd = 0x7FFu | ntrfc::hal::CanFrame::kExtendedFlag | ntrfc::hal::CanFrame::kRtrFlag;
+
+/// Polls the sockets and the station until the board stops the drives, SIGINT/SIGTERM, or
+/// `idle_timeout_s` without a frame (then 1).
+template <class Station>
+int serve(Station& station, const std::vector<ntrfc::hal::SocketCanBus*>& buses, double idle_timeout_s) {
+  std::vector<pollfd> fds;
+  for (auto* b : buses) fds.push_back({b->fd(), POLLIN, 0});
+  int idle_ms = 0;
+  const int idle_limit_ms = static_cast<int>(idle_timeout_s * 1000);
+  while (!g_stop) {
+    const int n = ::poll(fds.data(), fds.size(), 50);
+    if (n > 0) idle_ms = 0;
+    else if ((idle_ms += 50) >= idle_limit_ms) {
+      std::fprintf(stderr, "ntrfc-sim: no frame for %.1f s\n", idle_timeout_s);
+      return 1;
+    }
+    station.poll();
+    if (station.board_stopped()) break;
+  }
+  return 0;
+}
+
+/// The 6-dof laboratory: a socket per drive on its bus, one for the sensor, one for the station.
+int run_arm(const ntrfc::config::BoardConfig& cfg, const std::string& scenario_path, const std::string& iface, double idle_timeout_s,
+            bool json_out) {
+  using namespace ntrfc;
+  const sim::Scenario6Load sl = sim::load_scenario_6dof(scenario_path, {});
+  if (!sl.ok) {
+    std::fprintf(stderr, "ntrfc-sim: %s\n", sl.error.c_str());
+    return 2;
+  }
+  if (std::string(sl.scenario.arm_description().name) != cfg.model_name()) {
+    std::fprintf(stderr, "ntrfc-sim: %s: arm.model: \"%s\", the board runs \"%s\" (%s)\n", scenario_path.c_str(),
+                 sl.scenario.arm_description().name, cfg.model_name(), cfg.source.c_str());
+    return 2;
+  }
+  if (std::fabs(sl.scenario.control_rate_hz - cfg.control_rate_hz) > 1e-9 * cfg.control_rate_hz) {
+    std::fprintf(stderr, "ntrfc-sim: %s: run.control_rate: %g Hz, the board runs at %g Hz (%s)\n", scenario_path.c_str(),
+                 sl.scenario.control_rate_hz, cfg.control_rate_hz, cfg.source.c_str());
+    return 2;
+  }
+  auto iface_of = [&](int bus) { return iface.empty() ? cfg.buses[static_cast<std::size_t>(bus)].interface : iface; };
+  std::array<hal::SocketCanBus, 6> drive_bus;
+  hal::SocketCanBus ft_bus, master_bus;
+  std::vector<hal::SocketCanBus*> all;
+  for (int j = 0; j < 6; ++j) {
+    hal::SocketCanBus& b = drive_bus[static_cast<std::size_t>(j)];
+    const std::string err = b.open(iface_of(cfg.joint_bus(j)), 1 << 20);
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-sim: drive %d: %s\n", j + 1, err.c_str());
+      return 1;
+    }
+    const std::uint8_t node = cfg.joints[static_cast<std::size_t>(j)].node;
+    const hal::CanFilter f[] = {{hal::cia301::kNmt, kStd}, {hal::cia301::kSync, kStd}, {hal::cia301::kRpdo1Base + node, kStd},
+                                {hal::cia301::kSdoRxBase + node, kStd}};
+    b.set_filters(f, 4);
+    all.push_back(&b);
+  }
+  for (auto [b, bus] : {std::pair<hal::SocketCanBus*, int>{&ft_bus, cfg.ft_bus_index()}, {&master_bus, cfg.master_bus_index()}}) {
+    const std::string err = b->open(iface_of(bus), 1 << 20);
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-sim: %s\n", err.c_str());
+      return 1;
+    }
+    all.push_back(b);
+  }
+  const hal::CanFilter ft_f[] = {{static_cast<std::uint32_t>(cfg.ft_base_id) << 4, kStd & ~0xFu}};
+  const hal::CanFilter master_f[] = {{cfg.master_base_id + 2, kStd}};
+  ft_bus.set_filters(ft_f, 1);
+  master_bus.set_filters(master_f, 1);
+  sim::Station6::Buses sb;
+  for (std::size_t j = 0; j < 6; ++j) sb.drive[j] = &drive_bus[j];
+  sb.ft = &ft_bus;
+  sb.master = &master_bus;
+  sim::Station6 station(cfg, sl.scenario, sb);
+  if (!station.error().empty()) {
+    std::fprintf(stderr, "ntrfc-sim: %s: %s\n", scenario_path.c_str(), station.error().c_str());
+    return 2;
+  }
+  std::fprintf(stderr, "ntrfc-sim: 6-dof laboratory (%s, %s): drives on", scenario_path.c_str(), sl.scenario.arm_description().name);
+  for (int j = 0; j < 6; ++j) std::fprintf(stderr, " %u:%s", cfg.joints[static_cast<std::size_t>(j)].node, iface_of(cfg.joint_bus(j)).c_str());
+  std::fprintf(stderr, ", F/T on %s, station on %s\n", iface_of(cfg.ft_bus_index()).c_str(), iface_of(cfg.master_bus_index()).c_str());
+  const int rc = serve(station, all, idle_timeout_s);
+  sim::ArmPlant6& p = station.plant();
+  const Vec3<double> f = p.contact_force_B();
+  const double t_s = static_cast<double>(station.periods()) * cfg.period_s();
+  if (json_out) {
+    const nlohmann::ordered_json o{{"t_s", t_s},
+                                   {"contact_force_B_N", {f.x(), f.y(), f.z()}},
+                                   {"commands_sent", station.commands_sent()},
+                                   {"reflections", station.reflections()},
+                                   {"last_reflection_N", {station.reflection_N().x(), station.reflection_N().y(), station.reflection_N().z()}},
+                                   {"board_stopped", station.board_stopped()}};
+    std::printf("%s\n", o.dump().c_str());
+  } else {
+    std::printf("ntrfc-sim: t = %.3f s, contact force {%.2f, %.2f, %.2f} N, %llu commands, %llu reflections\n", t_s, f.x(), f.y(), f.z(),
+                static_cast<unsigned long long>(station.commands_sent()), static_cast<unsigned long long>(station.reflections()));
+  }
+  return rc;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -34,14 +141,16 @@ int main(int argc, char** argv) {
   std::string board_path, scenario_path, iface;
   double idle_timeout_s = 10;
   bool json_out = false, help_config = false;
-  config::CommandLine cli("ntrfc-sim", "ntrfc-sim: the 1P laboratory on a real CAN interface, for ntrfc-board to run against");
+  config::CommandLine cli("ntrfc-sim", "ntrfc-sim: the laboratory (the 1P device or an arm) on real CAN interfaces, for ntrfc-board to run against");
   cli.program()
       .option("--board", board_path, "the board's config (TOML): its bus layout and scaling")
-      .option("--scenario", scenario_path, "the 1P scenario (TOML): the physics and the operator")
+      .option("--scenario", scenario_path, "the scenario (TOML): the physics and the operator (1P or 6-dof, as the board's model)")
       .option("--can", iface, "one interface for every bus (default: each [[bus]]'s interface)")
       .option("--idle-timeout", idle_timeout_s, "exit 1 after this long without a frame (s)")
       .flag("--json", json_out, "print one JSON object at the end")
-      .flag("--help-config", help_config, "every field of the board config and of the 1P scenario");
+      .flag("--help-config", help_config, "every field of the board config and of the 1P scenario")
+      .allow_extras()
+      .footer("Any board config field: --section.field=value, --bus[i].interface=can1 (as ntrfc-board takes them).");
   const int rc0 = cli.parse(argc, argv);
   if (rc0 >= 0) return rc0;
   if (help_config) {
@@ -52,15 +161,25 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ntrfc-sim: --idle-timeout: must be a number of seconds > 0 (got %g)\n", idle_timeout_s);
     return 2;
   }
-  if (board_path.empty() || scenario_path.empty()) {
-    std::fprintf(stderr, "ntrfc-sim: --board and --scenario are needed (ntrfc-sim --help for usage)\n");
+  std::vector<std::string> overrides;
+  std::string why = config::take_overrides(cli.program().remaining(), overrides);
+  if (why.empty() && (board_path.empty() || scenario_path.empty())) why = "--board and --scenario are needed";
+  if (!why.empty()) {
+    std::fprintf(stderr, "ntrfc-sim: %s (ntrfc-sim --help for usage)\n", why.c_str());
     return 2;
   }
-  const config::BoardConfigLoad bl = config::load_board_config(board_path);
+  const config::BoardConfigLoad bl = config::load_board_config(board_path, overrides);
   if (!bl.ok) {
     std::fprintf(stderr, "ntrfc-sim: %s\n", bl.error.c_str());
     return 2;
   }
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  if (bl.config.joint_count() != 1) return run_arm(bl.config, scenario_path, iface, idle_timeout_s, json_out);
+
   const sim::ScenarioLoad sl = sim::load_scenario_1p(scenario_path, {});
   if (!sl.ok) {
     std::fprintf(stderr, "ntrfc-sim: %s\n", sl.error.c_str());
@@ -72,7 +191,6 @@ int main(int argc, char** argv) {
   hal::SocketCanBus drive_bus, ft_bus, master_bus;
   hal::SocketCanBus* buses[] = {&drive_bus, &ft_bus, &master_bus};
   const std::uint8_t node = cfg.joints[0].node;
-  constexpr std::uint32_t kStd = 0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag;
   const hal::CanFilter drive_f[] = {{hal::cia301::kNmt, kStd}, {hal::cia301::kSync, kStd},
                                     {hal::cia301::kRpdo1Base + node, kStd}, {hal::cia301::kSdoRxBase + node, kStd}};
   const hal::CanFilter ft_f[] = {{static_cast<std::uint32_t>(cfg.ft_base_id) << 4, kStd & ~0xFu}};
@@ -89,32 +207,11 @@ int main(int argc, char** argv) {
   ft_bus.set_filters(ft_f, 1);
   master_bus.set_filters(master_f, 1);
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-
   sim::Station1P station(cfg, sl.scenario, {drive_bus, ft_bus, master_bus});
   std::fprintf(stderr, "ntrfc-sim: 1P laboratory (%s): drive node %u on %s, F/T base 0x%02X on %s, master 0x%03X on %s\n",
                scenario_path.c_str(), node, iface_of(bus_of[0]).c_str(), cfg.ft_base_id, iface_of(bus_of[1]).c_str(),
                cfg.master_base_id, iface_of(bus_of[2]).c_str());
-  pollfd fds[3];
-  for (int i = 0; i < 3; ++i) fds[i] = {buses[i]->fd(), POLLIN, 0};
-  int idle_ms = 0;
-  const int idle_limit_ms = static_cast<int>(idle_timeout_s * 1000);
-  int rc = 0;
-  while (!g_stop) {
-    const int n = ::poll(fds, 3, 50);
-    if (n > 0) idle_ms = 0;
-    else if ((idle_ms += 50) >= idle_limit_ms) {
-      std::fprintf(stderr, "ntrfc-sim: no frame for %.1f s\n", idle_timeout_s);
-      rc = 1;
-      break;
-    }
-    station.poll();
-    if (station.board_stopped()) break;
-  }
+  const int rc = serve(station, {&drive_bus, &ft_bus, &master_bus}, idle_timeout_s);
   const auto& p = station.plant();
   if (json_out) {
     const json o{{"t_s", station.t_s()},

@@ -10,3 +10,13 @@ target_compile_definitions(ntrfc-bench PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURC
 add_executable(ntrfc-icount icount_6dof.cpp)
 target_link_libraries(ntrfc-icount PRIVATE ntrfc::firmware ${orocos_kdl_LIBRARIES})
 target_include_directories(ntrfc-icount PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
+
+# The board's real-time loop on the 6-dof board against Station6 in-process, beside cyclictest
+# (tools/bench/rt-latency).
+if(TARGET ntrfc_station6)
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(ntrfc-rt-latency rt_latency.cpp)
+  target_link_libraries(ntrfc-rt-latency PRIVATE ntrfc_station6 ntrfc::board_linux ntrfc::config nlohmann_json::nlohmann_json)
+  target_compile_definitions(ntrfc-rt-latency PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(ntrfc-rt-latency PRIVATE -Wall -Wextra -Wshadow)
+endif()

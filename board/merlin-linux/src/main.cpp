@@ -31,6 +31,7 @@
 
 #include "ntrfc/board/can_board.hpp"
 #include "ntrfc/board/bus_logger.hpp"
+#include "ntrfc/board/rt_loop.hpp"
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
 #include "ntrfc/config/cli.hpp"
@@ -61,7 +62,6 @@ class PosixClock final : public ntrfc::hal::Clock {
 const PosixClock<CLOCK_MONOTONIC> g_clock;
 /// Wall-clock time for the bus log's stamps (the kernel stamps received frames the same way).
 const PosixClock<CLOCK_REALTIME> g_wall_clock;
-std::int64_t now_ns() { return static_cast<std::int64_t>(g_clock.now_ns()); }
 
 nlohmann::ordered_json bus_loads_json(const std::vector<ntrfc::config::BusLoad>& loads) {
   nlohmann::ordered_json a = nlohmann::ordered_json::array();
@@ -74,37 +74,15 @@ nlohmann::ordered_json bus_loads_json(const std::vector<ntrfc::config::BusLoad>&
   return a;
 }
 
-/// Samples of a duration (ns), kept in a fixed buffer sized before the loop; percentiles at the end.
-class LatencyLog {
- public:
-  explicit LatencyLog(std::size_t capacity) : v_(capacity) {}
-  void add(std::int64_t ns) {
-    if (n_ < v_.size()) v_[n_++] = ns;  // the first `capacity` ticks (the buffer is not grown in the loop)
-  }
-  nlohmann::ordered_json summary_us() {
-    nlohmann::ordered_json o;
-    if (n_ == 0) return o;
-    std::sort(v_.begin(), v_.begin() + static_cast<std::ptrdiff_t>(n_));
-    auto at = [&](double q) { return v_[std::min(n_ - 1, static_cast<std::size_t>(q * static_cast<double>(n_ - 1) + 0.5))] * 1e-3; };
-    o["samples"] = n_;
-    o["min"] = at(0);
-    o["p50"] = at(0.5);
-    o["p99"] = at(0.99);
-    o["p99_9"] = at(0.999);
-    o["max"] = at(1);
-    return o;
-  }
+nlohmann::ordered_json latency_json(const ntrfc::board::LatencySummary& s) {
+  if (s.samples == 0) return nlohmann::ordered_json::object();
+  return {{"samples", s.samples}, {"min", s.min_us}, {"p50", s.p50_us}, {"p99", s.p99_us}, {"p99_9", s.p99_9_us}, {"max", s.max_us}};
+}
 
- private:
-  std::vector<std::int64_t> v_;
-  std::size_t n_ = 0;
-};
-
-std::string latency_text(nlohmann::ordered_json o) {
-  if (o.empty()) return "-";
+std::string latency_text(const ntrfc::board::LatencySummary& s) {
+  if (s.samples == 0) return "-";
   char b[160];
-  std::snprintf(b, sizeof b, "min %.1f, p50 %.1f, p99 %.1f, p99.9 %.1f, max %.1f us", o["min"].get<double>(), o["p50"].get<double>(),
-                o["p99"].get<double>(), o["p99_9"].get<double>(), o["max"].get<double>());
+  std::snprintf(b, sizeof b, "min %.1f, p50 %.1f, p99 %.1f, p99.9 %.1f, max %.1f us", s.min_us, s.p50_us, s.p99_us, s.p99_9_us, s.max_us);
   return b;
 }
 
@@ -113,14 +91,6 @@ nlohmann::ordered_json vec_json(const Eigen::Matrix<double, Eigen::Dynamic, 1>& 
   for (int i = 0; i < v.size(); ++i) a.push_back(std::isfinite(v(i)) ? nlohmann::ordered_json(v(i)) : nlohmann::ordered_json(nullptr));
   return a;
 }
-
-timespec to_timespec(std::int64_t ns) {
-  timespec t{};
-  t.tv_sec = static_cast<time_t>(ns / 1000000000LL);
-  t.tv_nsec = static_cast<long>(ns % 1000000000LL);
-  return t;
-}
-
 
 /// The control loop for one model of board: its ticks on the deadlines, the latency log, the summary.
 template <class Board>
@@ -132,43 +102,21 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
   Board b(cfg, buses, g_clock);
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
-  std::int64_t deadline = now_ns();
-  std::uint64_t overruns = 0, resyncs = 0;
-  std::int64_t max_wake_late_ns = 0, max_tick_ns = 0;
-  bool last_overran = false;
-  const std::uint64_t max_ticks = 1ULL << 40;  // bounded loop: about 35 years at 1 kHz
   // Latency samples for the summary: up to an hour of ticks, allocated here, before the loop.
   const double planned = cfg.duration_s > 0 ? cfg.duration_s * cfg.control_rate_hz + 10 : 3600 * cfg.control_rate_hz;
-  const std::size_t samples = static_cast<std::size_t>(std::min(planned, 3600 * cfg.control_rate_hz));
-  LatencyLog wake_log(samples), tick_log(samples);
-  for (std::uint64_t k = 0; k < max_ticks && !b.done(); ++k) {
-    deadline += period_ns;
-    const timespec ts = to_timespec(deadline);
-    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-    }
-    const std::int64_t woke = now_ns();
-    if (woke - deadline > max_wake_late_ns) max_wake_late_ns = woke - deadline;
-    wake_log.add(woke - deadline);
-    if (g_stop) b.request_stop();
-    b.tick(last_overran);
-    const std::int64_t end = now_ns();
-    if (end - woke > max_tick_ns) max_tick_ns = end - woke;
-    tick_log.add(end - woke);
-    last_overran = end > deadline + period_ns;
-    if (last_overran) {
-      ++overruns;
-      // Far behind (stopped in a debugger, a long preemption): start again from now rather than
-      // run a burst of late ticks.
-      if (end > deadline + 10 * period_ns) {
-        deadline = end;
-        ++resyncs;
-      }
-    }
-  }
+  board::RtLoop loop(period_ns, static_cast<std::size_t>(std::min(planned, 3600 * cfg.control_rate_hz)));
+  loop.run(
+      [&](bool overran) {
+        if (g_stop) b.request_stop();
+        b.tick(overran);
+      },
+      [] {}, [&] { return b.done(); });
+  const std::uint64_t overruns = loop.overruns(), resyncs = loop.resyncs();
+  const std::int64_t max_wake_late_ns = loop.max_wake_late_ns(), max_tick_ns = loop.max_tick_ns();
   logger.stop();
   const std::uint64_t logged = logger.written(), log_dropped = frame_log.dropped();
 
-  const json wake_us = wake_log.summary_us(), tick_us = tick_log.summary_us();
+  const board::LatencySummary wake_us = loop.wake_log().summary(), tick_us = loop.tick_log().summary();
   const double expected = b.xdot_C() / b.k_F();
   const double mean_f = b.mean_F_M(500);
   // Every axis: the mean F_M over the last 500 steps and what xdot_C / K_F says (0 where K_F is).
@@ -206,8 +154,8 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
                  {"max_tick_us", max_tick_ns * 1e-3},
                  {"sched_fifo", fifo},
                  {"model", cfg.model_name()},
-                 {"wake_latency_us", wake_us},
-                 {"tick_us", tick_us},
+                 {"wake_latency_us", latency_json(wake_us)},
+                 {"tick_us", latency_json(tick_us)},
                  {"xdot_C", Board::kCart == 1 ? json(b.xdot_C()) : vec_json(xdot)},
                  {"k_F", b.k_F()},
                  {"F_M_mean_last_500", Board::kCart == 1 ? (std::isfinite(mean_f) ? json(mean_f) : json(nullptr)) : vec_json(F_mean)},

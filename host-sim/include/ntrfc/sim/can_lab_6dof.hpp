@@ -96,7 +96,12 @@ class CanLab6 {
 
   /// One control period: the board's tick, then the station (and the physics) over the period.
   void tick() {
-    board_->tick(faults_ && faults_->overrun);
+    tick_board(faults_ && faults_->overrun);
+    tick_station();
+  }
+  /// The two halves of tick(), for a real-time loop that times the board's alone.
+  void tick_board(bool overran) { board_->tick(overran); }
+  void tick_station() {
     station_->poll();
     clock_.advance_ns(static_cast<std::uint64_t>(std::llround(cfg_.period_s() * 1e9)));
   }

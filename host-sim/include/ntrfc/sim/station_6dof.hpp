@@ -60,6 +60,13 @@ class Station6 {
   const Vec3<double>& reflection_N() const { return reflection_N_; }
   std::uint64_t reflections() const { return reflections_; }
   std::uint64_t commands_sent() const { return commands_; }
+  /// Every drive has been told NMT stop after running (the board has shut down).
+  bool board_stopped() const {
+    for (const auto& d : drives_)
+      if (d->nmt_state() != hal::cia301::NmtState::kStopped || d->syncs() == 0) return false;
+    return true;
+  }
+  const Scenario6& scenario() const { return s_; }
 
   // Fault injection (tests): the devices misbehave as hardware can.
   Cia402DriveEmulator& drive(int j) { return *drives_[static_cast<std::size_t>(j)]; }
