@@ -100,6 +100,14 @@ if(NTRFC_HOST_TOOLS)
   target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
   add_test(NAME tshark_decodes_bringup
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+  # The 6-dof board's three buses, a capture each, decoded by tshark as CANopen (issue 13).
+  if(TARGET ntrfc_station6)
+    add_executable(write_arm_captures host-sim/write_arm_captures.cpp)
+    target_link_libraries(write_arm_captures PRIVATE ntrfc_station6 ntrfc::can_log)
+    target_compile_definitions(write_arm_captures PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_test(NAME tshark_decodes_arm_buses
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/tshark_arm_buses.sh $<TARGET_FILE:write_arm_captures>)
+  endif()
 
   # SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
   # (tools/vm, docs/vm-test.md), since the build machine's kernel may have no CAN support. Only in
@@ -118,6 +126,18 @@ if(NTRFC_HOST_TOOLS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm.sh ${PROJECT_SOURCE_DIR}
                      $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>)
     set_tests_properties(board_vm PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
+    # SocketCAN on real kernel drivers: qemu's emulated Kvaser PCIcan (SJA1000) controllers on two
+    # qemu CAN buses (tools/vm/run --can-buses 2: can0+can1, can2+can3; docs/vm-test.md).
+    add_test(NAME socketcan_vm_kvaser
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/socketcan_vm_can.sh ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:socketcan_vm_probe>)
+    set_tests_properties(socketcan_vm_kvaser PROPERTIES TIMEOUT 200 RUN_SERIAL ON)
+    # The 6-dof board against ntrfc-sim on three qemu CAN buses of Kvaser controllers: the corner,
+    # the steady forces, the shutdown, a capture per bus decoded by tshark (issue 13).
+    add_test(NAME board_vm_arm
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_vm_arm.sh ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim> ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/tshark_arm_buses.sh)
+    set_tests_properties(board_vm_arm PROPERTIES TIMEOUT 240 RUN_SERIAL ON)
   endif()
 
   # ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.

@@ -202,3 +202,15 @@ TEST(CanLab6BringUp, ExtraWritesAreCheckedAgainstTheDrivesEds) {
   }
 }
 #endif
+
+// The other arm of the registry through the same board: the PUMA 560 on merlin_3bus's buses.
+TEST(Sim6OverCan, CornerOnThePuma560) {
+  const Scenario6 s = scenario("6dof_corner.toml", {"arm.model=\"puma560\""});
+  const Summary6 can = run_6dof_can(s, layout("merlin_3bus.toml", {"board.model=\"puma560\""}));
+  ASSERT_EQ(can.error, "");
+  EXPECT_TRUE(can.ok) << can.supervisor_reason;
+  for (int a = 0; a < 3; ++a)
+    EXPECT_LT(rel(can.F_ss_N[static_cast<std::size_t>(a)], can.F_theory_N[static_cast<std::size_t>(a)]), 0.03) << "axis " << a;
+  std::printf("PUMA 560 through CAN: F_ss {%.3f, %.3f, %.3f} N, v/K_F {%.3f, %.3f, %.3f} N\n", can.F_ss_N[0], can.F_ss_N[1],
+              can.F_ss_N[2], can.F_theory_N[0], can.F_theory_N[1], can.F_theory_N[2]);
+}

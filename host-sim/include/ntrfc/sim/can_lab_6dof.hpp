@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -44,8 +45,11 @@ class CanLab6 {
     std::uint16_t index;
   };
 
+  /// Called for each of the layout's buses before the bring-up (e.g. to set a capture tap).
+  using PrepareBus = std::function<void(int bus, Bus& b)>;
+
   CanLab6(const Scenario6& s, const config::BoardConfig& layout, const hal::FaultSwitches* faults = nullptr,
-          const RejectAtBringUp* reject = nullptr)
+          const RejectAtBringUp* reject = nullptr, const PrepareBus& prepare = nullptr)
       : s_(s), faults_(faults) {
     cfg_ = can_lab_config(s, layout, error_);
     if (!error_.empty()) return;
@@ -78,6 +82,8 @@ class CanLab6 {
       error_ = station_->error();
       return;
     }
+    if (prepare)
+      for (int b = 0; b < static_cast<int>(cfg_.buses.size()); ++b) prepare(b, on(b));
     if (reject)
       for (int j = 0; j < 6; ++j)
         if (cfg_.joints[static_cast<std::size_t>(j)].node == reject->node) station_->drive(j).reject(reject->index);
@@ -100,7 +106,10 @@ class CanLab6 {
     tick_station();
   }
   /// The two halves of tick(), for a real-time loop that times the board's alone.
-  void tick_board(bool overran) { board_->tick(overran); }
+  void tick_board(bool overran) {
+    for (Bus& b : buses_) b.set_time_ns(clock_.now_ns());  // the frames' timestamps (captures)
+    board_->tick(overran);
+  }
   void tick_station() {
     station_->poll();
     clock_.advance_ns(static_cast<std::uint64_t>(std::llround(cfg_.period_s() * 1e9)));
