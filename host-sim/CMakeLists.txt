@@ -6,6 +6,7 @@ add_library(ntrfc_sim STATIC
   src/scenario_1p.cpp
   src/run_1p.cpp
   src/tune_1p.cpp
+  src/envsweep_1p.cpp
   src/report_io.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp)
@@ -51,9 +52,11 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
 
   # The laboratories (1P, or an arm) on CAN interfaces, for ntrfc-board (Linux: SocketCAN).
-  add_executable(ntrfc-sim src/main_sim.cpp)
-  target_link_libraries(ntrfc-sim PRIVATE ntrfc_station6 ntrfc::socketcan)
-  target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
+  if(NOT NTRFC_SANITIZE)  # run on bad input and in the VM by the plain build only
+    add_executable(ntrfc-sim src/main_sim.cpp)
+    target_link_libraries(ntrfc-sim PRIVATE ntrfc_station6 ntrfc::socketcan)
+    target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
+  endif()
 
   add_executable(ntrfc-6dof src/main_6dof.cpp)
   target_link_libraries(ntrfc-6dof PRIVATE ntrfc_station6)

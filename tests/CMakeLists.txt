@@ -55,7 +55,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     host-sim/test_stability_1p.cpp
     host-sim/test_scenario_1p.cpp
     host-sim/test_closed_loop_1p.cpp
-    host-sim/test_fixed_budget_1p.cpp)
+    host-sim/test_fixed_budget_1p.cpp
+    host-sim/test_envsweep_1p.cpp)
 
   # Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_fault_injection_1p.cpp)
@@ -95,18 +96,22 @@ if(NTRFC_HOST_TOOLS)
   ntrfc_test(test_eds LIBS ntrfc::eds SOURCES hal/test_eds.cpp)
   target_include_directories(test_eds PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
-  # A capture of a CANopen bring-up, decoded by tshark as CANopen.
-  add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
-  target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
-  add_test(NAME tshark_decodes_bringup
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
-  # The 6-dof board's three buses, a capture each, decoded by tshark as CANopen (issue 13).
-  if(TARGET ntrfc_station6)
-    add_executable(write_arm_captures host-sim/write_arm_captures.cpp)
-    target_link_libraries(write_arm_captures PRIVATE ntrfc_station6 ntrfc::can_log)
-    target_compile_definitions(write_arm_captures PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_test(NAME tshark_decodes_arm_buses
-             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/tshark_arm_buses.sh $<TARGET_FILE:write_arm_captures>)
+  # The captures decoded by tshark (the plain build only: the sanitizer build would compile the
+  # writers again for checks of the frames, not of memory).
+  if(NOT NTRFC_SANITIZE)
+    # A capture of a CANopen bring-up, decoded by tshark as CANopen.
+    add_executable(write_bringup_capture hal/write_bringup_capture.cpp)
+    target_link_libraries(write_bringup_capture PRIVATE ntrfc::can_log ntrfc_sim)
+    add_test(NAME tshark_decodes_bringup
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hal/tshark_decode.sh $<TARGET_FILE:write_bringup_capture>)
+    # The 6-dof board's three buses, a capture each, decoded by tshark as CANopen (issue 13).
+    if(TARGET ntrfc_station6)
+      add_executable(write_arm_captures host-sim/write_arm_captures.cpp)
+      target_link_libraries(write_arm_captures PRIVATE ntrfc_station6 ntrfc::can_log)
+      target_compile_definitions(write_arm_captures PRIVATE NTRFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+      add_test(NAME tshark_decodes_arm_buses
+               COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/tshark_arm_buses.sh $<TARGET_FILE:write_arm_captures>)
+    endif()
   endif()
 
   # SocketCanBus on a real kernel CAN stack: vcan0 and vcan1 in a qemu VM with a Debian kernel
@@ -141,9 +146,11 @@ if(NTRFC_HOST_TOOLS)
   endif()
 
   # ntrfc-board and ntrfc-sim on bad input: one line, exit status 2, no log written.
-  add_test(NAME board_bad_input
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
-                   ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+  if(TARGET ntrfc-board)  # the plain build (the sanitizer build does not build the two programs)
+    add_test(NAME board_bad_input
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
+                     ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+  endif()
 
   add_subdirectory(cross)
 endif()

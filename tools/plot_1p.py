@@ -3,6 +3,8 @@
 Run by Debian's own interpreter:
   /usr/bin/python3 -I tools/plot_1p.py OUT_DIR [--only fig5|fig6]   the paper's figures
   /usr/bin/python3 -I tools/plot_1p.py --tune CSV PNG                one sweep of `ntrfc-1p tune`
+  /usr/bin/python3 -I tools/plot_1p.py --envsweep CSV TRACES OUT_DIR `ntrfc-1p envsweep`: the force
+      traces per k_E on one figure, the metrics against k_E on another
 """
 import csv
 import os
@@ -150,8 +152,49 @@ def tune_plot(csv_path, png_path):
     print(f"wrote {png_path}")
 
 
+def envsweep_plots(csv_path, traces_path, out):
+    d, t = read(csv_path), read(traces_path)
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for k, tc in zip(d["k_E"], d["t_contact_s"]):
+        col = t[f"f_M_kE_{k:g}"]
+        ts = [x - tc for x in t["t_s"]]
+        ax.plot(ts, [-f for f in col], label=f"k_E = {k:g} N/m", lw=1)
+    ax.set_xlim(-0.05, 3.0)
+    ax.set_xlabel("time after contact (s)")
+    ax.set_ylabel("contact force -f_M (N)")
+    ax.set_title("1P, the paper law (k_F = -0.0225 m/(N s)), walls from soft to rigid")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    p1 = save(fig, out, "envsweep_force.png")
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    k = d["k_E"]
+    a1.plot(k, d["ts_s"], marker="o", label="T_S after contact")
+    a1.set_ylabel("T_S (s)")
+    a1.axhline(1.0, ls=":", c="k", lw=0.8)
+    a1.legend()
+    a2.plot(k, d["overshoot_pct"], marker="o", label="% overshoot")
+    a2.plot(k, d["wiggle_pct"], marker="s", label="% wiggle")
+    a2.set_yscale("symlog", linthresh=1)
+    a2.set_ylabel("% of f_ss")
+    a2.legend()
+    a3.plot(k, d["peak_force_N"], marker="o", label="peak |f_M|")
+    a3.plot(k, d["impact_reference_N"], ls="--", label="one-sample reference k_E v T + |f_ss|")
+    a3.set_ylabel("force (N)")
+    a3.set_xscale("log")
+    a3.set_xlabel("k_E (N/m), c_E = k_E/1000")
+    a3.legend()
+    for a in (a1, a2, a3):
+        a.grid(True, which="both", alpha=0.3)
+    p2 = save(fig, out, "envsweep_metrics.png")
+    return [p1, p2]
+
+
 def main():
     args = sys.argv[1:]
+    if len(args) == 4 and args[0] == "--envsweep":
+        for p in envsweep_plots(args[1], args[2], args[3]):
+            print(f"wrote {p}")
+        return 0
     if len(args) == 3 and args[0] == "--tune":
         tune_plot(args[1], args[2])
         return 0

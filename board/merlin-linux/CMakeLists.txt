@@ -7,6 +7,11 @@ find_package(Threads REQUIRED)
 target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::can_board ntrfc::can_log Threads::Threads)
 target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
 
+# The program: not in the sanitizer build, whose tests run the composition in-process (test_board,
+# the 6-dof campaigns); the plain build runs it on bad input and in the VM.
+if(NTRFC_SANITIZE)
+  return()
+endif()
 add_executable(ntrfc-board src/main.cpp)
 target_link_libraries(ntrfc-board PRIVATE ntrfc_board_linux ntrfc::socketcan ntrfc::can_log)
 if(TARGET ntrfc::config_eds)  # the drives' EDS files checked at start (host builds with libinih)

@@ -5,6 +5,8 @@
 //                 [--weights=TS,PO,PW] [--duration=S] [--threads=N] [--csv FILE] [--json]
 //                 [--section.field=value ...]
 //   ntrfc-1p paper --scenarios DIR --out DIR [--json]
+//   ntrfc-1p envsweep SCENARIO [--csv FILE] [--traces FILE] [--json] [--section.field=value ...]
+//                 the scenario against walls from k_E = 1e2 to 1e5 N/m (c_E = k_E/1000): a table
 //
 // Exit status: 0 done, 2 bad input (one line on stderr naming the file, the field and the
 // reason; no output file written), 1 an output could not be written.
@@ -18,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ntrfc/config/cli.hpp"
+#include "ntrfc/sim/envsweep_1p.hpp"
 #include "ntrfc/sim/report_io.hpp"
 #include "ntrfc/sim/run_1p.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
@@ -33,7 +36,7 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitIo = 1;
 
 struct Args {
-  std::string command, scenario, csv, out_dir, scenarios_dir, weights;
+  std::string command, scenario, csv, out_dir, scenarios_dir, weights, traces;
   bool json = false;
   std::vector<std::string> overrides;
   TuneOptions tune;
@@ -296,6 +299,69 @@ int cmd_paper(const Args& a) {
 }
 
 /// The tune options' --weights=TS,PO,PW.
+// The scenario against walls from soft to rigid: one row per k_E, the metrics after contact.
+int cmd_envsweep(const Args& a) {
+  const ScenarioLoad l = load_or_report(a.scenario, a.overrides);
+  if (!l.ok) return kExitBadInput;
+  const Scenario1P& s = l.scenario;
+  std::vector<EnvSweepPoint> pts;
+  std::vector<std::vector<double>> traces;
+  for (double k : envsweep_stiffnesses()) {
+    traces.emplace_back();
+    pts.push_back(envsweep_point(s, k, &traces.back()));
+  }
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "k_E,c_E,stable_eq9,contacted,t_contact_s,ts_s,overshoot_pct,wiggle_pct,peak_force_N,impact_reference_N,separations,"
+         "f_ss_N,f_ss_theory_N,steady_error_pct,settled\n";
+  json rows = json::array();
+  for (const auto& p : pts) {
+    const auto& r = p.run;
+    csv << p.k_E_N_per_m << ',' << p.c_E_Ns_per_m << ',' << p.stable_eq9 << ',' << r.contacted << ',' << r.t_contact_s << ','
+        << r.metrics.ts_s << ',' << r.metrics.overshoot_pct << ',' << r.metrics.wiggle_pct << ',' << p.peak_force_N << ','
+        << p.impact_reference_N << ',' << r.separations << ',' << r.f_Mss_N << ',' << r.f_Mss_theory_N << ',' << p.steady_error_pct
+        << ',' << r.metrics.settled << "\n";
+    rows.push_back({{"k_E", p.k_E_N_per_m}, {"c_E", p.c_E_Ns_per_m}, {"stable_eq9", p.stable_eq9}, {"contacted", r.contacted},
+                    {"ts_s", num(r.metrics.ts_s)}, {"overshoot_pct", num(r.metrics.overshoot_pct)}, {"wiggle_pct", num(r.metrics.wiggle_pct)},
+                    {"peak_force_N", num(p.peak_force_N)}, {"impact_reference_N", num(p.impact_reference_N)},
+                    {"separations", r.separations}, {"f_ss_N", num(r.f_Mss_N)}, {"f_ss_theory_N", num(r.f_Mss_theory_N)},
+                    {"steady_error_pct", num(p.steady_error_pct)}, {"settled", r.metrics.settled}});
+  }
+  if (!a.csv.empty()) {
+    const std::string err = write_file_atomic(a.csv, csv.str());
+    if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
+  }
+  if (!a.traces.empty()) {  // t, then f_M at each k_E (the plot's traces)
+    std::ostringstream tr;
+    tr.precision(9);
+    tr << "t_s";
+    for (const auto& p : pts) tr << ",f_M_kE_" << p.k_E_N_per_m;
+    tr << "\n";
+    for (std::size_t i = 0; i < traces.front().size(); ++i) {
+      tr << static_cast<double>(i) * s.dt_s();
+      for (const auto& t : traces) tr << ',' << (i < t.size() ? t[i] : 0.0);
+      tr << "\n";
+    }
+    const std::string err = write_file_atomic(a.traces, tr.str());
+    if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
+  }
+  if (a.json) {
+    std::printf("%s\n", json{{"scenario", s.source}, {"k_F", s.k_F}, {"law", "paper"}, {"points", rows}}.dump().c_str());
+    return 0;
+  }
+  std::printf("1P against walls from soft to rigid (%s): k_F = %g m/(N s), approach %.3g m/s, c_E = k_E/1000, %g Hz; law: paper\n",
+              s.source.c_str(), s.k_F, s.op.rate_mps, s.control_rate_hz);
+  std::printf("%9s %6s %8s %8s %8s %10s %12s %5s %10s %8s\n", "k_E N/m", "Eq. 9", "TS s", "PO %", "PW %", "peak N",
+              "1-sample N", "sep", "f_ss N", "err %");
+  for (const auto& p : pts) {
+    const auto& r = p.run;
+    std::printf("%9.0f %6s %8.3f %8.2f %8.2f %10.3f %12.3f %5d %10.4f %8.3f\n", p.k_E_N_per_m, p.stable_eq9 ? "stable" : "UNSTABLE",
+                r.metrics.ts_s, r.metrics.overshoot_pct, r.metrics.wiggle_pct, p.peak_force_N, p.impact_reference_N, r.separations,
+                r.f_Mss_N, p.steady_error_pct);
+  }
+  return 0;
+}
+
 bool parse_weights(const std::string& w, TuneOptions& t) {
   double v[3];
   std::stringstream ss(w);
@@ -330,7 +396,8 @@ int main(int argc, char** argv) {
   auto& run = cli.subcommand("run", "one scenario: a summary, --json, --csv FILE (a row per tick)");
   auto& tune = cli.subcommand("tune", "sweep k_F and minimise Eq. 10");
   auto& paper = cli.subcommand("paper", "the paper's Sec. 3: every run and sweep, a table, CSVs");
-  for (auto* sub : {&run, &tune}) {
+  auto& envsweep = cli.subcommand("envsweep", "the scenario against walls from k_E = 1e2 to 1e5 N/m: a table, --csv, --traces");
+  for (auto* sub : {&run, &tune, &envsweep}) {
     sub->option("scenario", a.scenario, "the scenario file (TOML)").required();
     sub->option("--csv", a.csv, "write the trace (run) or the sweep (tune) here");
     sub->flag("--json", a.json, "print one JSON object");
@@ -344,6 +411,7 @@ int main(int argc, char** argv) {
       .option("--weights", a.weights, "TS,PO,PW weights of Eq. 10")
       .option("--duration", a.tune.duration_s, "run length (s); 0 keeps the scenario's")
       .option("--threads", a.tune.threads, "threads");
+  envsweep.option("--traces", a.traces, "write f_M of every point here (a column per k_E)");
   paper.option("--scenarios", a.scenarios_dir, "the folder of 1p_paper.toml and 1p_stiff.toml").required()
       .option("--out", a.out_dir, "where the CSVs go").required()
       .flag("--json", a.json, "print one JSON object")
@@ -354,8 +422,8 @@ int main(int argc, char** argv) {
     std::printf("%s", scenario_1p_schema().help().c_str());
     return 0;
   }
-  auto* sub = run.parsed() ? &run : tune.parsed() ? &tune : paper.parsed() ? &paper : nullptr;
-  if (!sub) return bad_input("a command is needed: run, tune or paper");
+  auto* sub = run.parsed() ? &run : tune.parsed() ? &tune : paper.parsed() ? &paper : envsweep.parsed() ? &envsweep : nullptr;
+  if (!sub) return bad_input("a command is needed: run, tune, paper or envsweep");
   const std::string why = ntrfc::config::take_overrides(sub->remaining(), a.overrides);
   if (!why.empty()) return bad_input(why);
   if (!a.weights.empty() && !parse_weights(a.weights, a.tune))
@@ -368,5 +436,6 @@ int main(int argc, char** argv) {
   if (!std::isfinite(a.tune.duration_s) || a.tune.duration_s < 0) return bad_input("--duration: must be a number of seconds >= 0");
   if (sub == &run) return cmd_run(a);
   if (sub == &tune) return cmd_tune(a);
+  if (sub == &envsweep) return cmd_envsweep(a);
   return cmd_paper(a);
 }
