@@ -157,11 +157,16 @@ endif()
 
 # The 6-dof laboratory on MuJoCo (issue 4): desktop builds only.
 if(NOT CMAKE_CROSSCOMPILING)
-  ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 ntrfc_station ntrfc::board_linux SOURCES host-sim/test_sim_6dof.cpp host-sim/test_one_runtime.cpp)
-  ntrfc_test(test_sim_6dof_can LIBS ntrfc_station6 SOURCES host-sim/test_sim_6dof_can.cpp)
-  if(TARGET ntrfc::config_eds)  # the drives' EDS checks (libinih)
-    target_link_libraries(test_sim_6dof_can PRIVATE ntrfc::config_eds)
-    target_compile_definitions(test_sim_6dof_can PRIVATE NTRFC_HAVE_EDS=1)
+  ntrfc_test(test_sim_6dof LIBS ntrfc_sim6 SOURCES host-sim/test_sim_6dof.cpp)
+  # Figures and structure, not memory: the plain build only (the sanitizer build runs the same code
+  # through the 6-dof campaigns, in-process and over CAN, and the HAL's bring-up tests).
+  if(NOT NTRFC_SANITIZE)
+    ntrfc_test(test_one_runtime LIBS ntrfc_sim6 ntrfc_station ntrfc::board_linux SOURCES host-sim/test_one_runtime.cpp)
+    ntrfc_test(test_sim_6dof_can LIBS ntrfc_station6 SOURCES host-sim/test_sim_6dof_can.cpp)
+    if(TARGET ntrfc::config_eds)  # the drives' EDS checks (libinih)
+      target_link_libraries(test_sim_6dof_can PRIVATE ntrfc::config_eds)
+      target_compile_definitions(test_sim_6dof_can PRIVATE NTRFC_HAVE_EDS=1)
+    endif()
   endif()
   ntrfc_test(test_fault_injection_6dof_can LIBS ntrfc_station6 SOURCES host-sim/test_fault_injection_6dof_can.cpp)
   # Fault injection on the 6-dof laboratory: invariants on every tick (issue 7).
