@@ -50,11 +50,8 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   c.master_station_control = true;  // the laboratory's station resets a supervisor stop, as Lab6's does
   c.master_control_timeout_ms = layout.master_control_timeout_ms;
   c.master_reflect = true;
-  for (const config::BusLoad& l : config::bus_loads(c))
-    if (l.load > config::kMaxBusLoad) {
-      error = layout.source + ": " + l.summary() + ", above the 80% a cyclic bus may carry; largest: " + l.largest();
-      break;
-    }
+  const std::string refusal = config::bus_load_refusal(c);
+  if (!refusal.empty()) error = layout.source + ": " + refusal;
   return c;
 }
 

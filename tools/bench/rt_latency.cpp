@@ -18,17 +18,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ntrfc/board/latency_json.hpp"
 #include "ntrfc/board/rt_loop.hpp"
 #include "ntrfc/config/cli.hpp"
 #include "ntrfc/sim/can_lab_6dof.hpp"
-
-namespace {
-
-nlohmann::ordered_json to_json(const ntrfc::board::LatencySummary& s) {
-  return {{"samples", s.samples}, {"min", s.min_us}, {"p50", s.p50_us}, {"p99", s.p99_us}, {"p99_9", s.p99_9_us}, {"max", s.max_us}};
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace ntrfc;
@@ -81,8 +74,8 @@ int main(int argc, char** argv) {
                                  {"ticks", ticks},
                                  {"overruns", loop.overruns()},
                                  {"board_phase", hal::to_string(lab.board().phase())},
-                                 {"wake_latency_us", to_json(loop.wake_log().summary())},
-                                 {"tick_us", to_json(loop.tick_log().summary())}};
+                                 {"wake_latency_us", board::latency_json(loop.wake_log().summary())},
+                                 {"tick_us", board::latency_json(loop.tick_log().summary())}};
   std::printf("%s\n", o.dump().c_str());
   return 0;
 }

@@ -31,6 +31,7 @@
 
 #include "ntrfc/board/can_board.hpp"
 #include "ntrfc/board/bus_logger.hpp"
+#include "ntrfc/board/latency_json.hpp"
 #include "ntrfc/board/rt_loop.hpp"
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
@@ -72,11 +73,6 @@ nlohmann::ordered_json bus_loads_json(const std::vector<ntrfc::config::BusLoad>&
                  {"load", l.load}, {"terms", terms}});
   }
   return a;
-}
-
-nlohmann::ordered_json latency_json(const ntrfc::board::LatencySummary& s) {
-  if (s.samples == 0) return nlohmann::ordered_json::object();
-  return {{"samples", s.samples}, {"min", s.min_us}, {"p50", s.p50_us}, {"p99", s.p99_us}, {"p99_9", s.p99_9_us}, {"max", s.max_us}};
 }
 
 std::string latency_text(const ntrfc::board::LatencySummary& s) {
@@ -154,8 +150,8 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
                  {"max_tick_us", max_tick_ns * 1e-3},
                  {"sched_fifo", fifo},
                  {"model", cfg.model_name()},
-                 {"wake_latency_us", latency_json(wake_us)},
-                 {"tick_us", latency_json(tick_us)},
+                 {"wake_latency_us", board::latency_json(wake_us)},
+                 {"tick_us", board::latency_json(tick_us)},
                  {"xdot_C", Board::kCart == 1 ? json(b.xdot_C()) : vec_json(xdot)},
                  {"k_F", b.k_F()},
                  {"F_M_mean_last_500", Board::kCart == 1 ? (std::isfinite(mean_f) ? json(mean_f) : json(nullptr)) : vec_json(F_mean)},

@@ -223,12 +223,7 @@ std::string validate(const BoardConfig& c) {
     }
   }
   // Each bus's worst-case load per control period.
-  const std::vector<BusLoad> loads = bus_loads(c);
-  for (std::size_t b = 0; b < loads.size(); ++b)
-    if (loads[b].load > kMaxBusLoad)
-      return "bus[" + std::to_string(b) + "]: " + loads[b].summary() + ", above the " + fmt(100 * kMaxBusLoad) +
-             "% a cyclic bus may carry; largest: " + loads[b].largest();
-  return "";
+  return bus_load_refusal(c);
 }
 
 Schema<BoardConfig> make_schema() {

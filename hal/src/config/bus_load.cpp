@@ -80,4 +80,16 @@ std::vector<BusLoad> bus_loads(const BoardConfig& c) {
   return out;
 }
 
+std::string bus_load_refusal(const BoardConfig& c) {
+  const std::vector<BusLoad> loads = bus_loads(c);
+  for (std::size_t b = 0; b < loads.size(); ++b)
+    if (loads[b].load > kMaxBusLoad) {
+      char pct[16];
+      std::snprintf(pct, sizeof pct, "%g", 100 * kMaxBusLoad);
+      return "bus[" + std::to_string(b) + "]: " + loads[b].summary() + ", above the " + pct + "% a cyclic bus may carry; largest: " +
+             loads[b].largest();
+    }
+  return "";
+}
+
 }  // namespace ntrfc::config

@@ -46,4 +46,9 @@ struct BusLoad {
 /// Every bus of the config, in its order. The config's bus names must resolve (validated).
 std::vector<BusLoad> bus_loads(const BoardConfig& c);
 
+/// "" when every bus is at or below kMaxBusLoad, else one line for the first that is not:
+/// "bus[i]: NAME (IFACE): X% of N bits per P ms period, above the 80% a cyclic bus may carry;
+/// largest: ...". The loader's check, and the laboratory's on a layout merged with a scenario.
+std::string bus_load_refusal(const BoardConfig& c);
+
 }  // namespace ntrfc::config
