@@ -2,6 +2,7 @@
 add_library(ntrfc_sim STATIC
   src/plant_1p.cpp
   src/stability_1p.cpp
+  src/contact_stability.cpp
   src/metrics.cpp
   src/scenario_1p.cpp
   src/run_1p.cpp

@@ -25,6 +25,7 @@ ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_supervisor.cpp
   firmware/test_controller_6dof.cpp
   firmware/test_limits.cpp
+  firmware/test_fma_law.cpp
   firmware/test_arms.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
@@ -56,7 +57,8 @@ if(NOT CMAKE_CROSSCOMPILING)
     host-sim/test_scenario_1p.cpp
     host-sim/test_closed_loop_1p.cpp
     host-sim/test_fixed_budget_1p.cpp
-    host-sim/test_envsweep_1p.cpp)
+    host-sim/test_envsweep_1p.cpp
+    host-sim/test_contact_stability.cpp)
 
   # Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_fault_injection_1p.cpp)

@@ -48,6 +48,11 @@ target_compile_definitions(ntrfc-cm-bench-q20 PRIVATE NTRFC_CM_CPU_NAME="${NTRFC
 ntrfc_cm_image(ntrfc-cm-bench-q20-6dof ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench-q20-6dof PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench-q20-6dof PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=2)
+# The shaped FMA law costs this image 1.9 KB it does not have on the M3 (64,496 B of 64 KiB with
+# the paper law alone): it is built without it (firmware/include/ntrfc/ntrfc_law.hpp).
+if(NTRFC_CM_CPU STREQUAL "m3")
+  target_compile_definitions(ntrfc-cm-bench-q20-6dof PRIVATE NTRFC_FMA_PAPER_ONLY)
+endif()
 ntrfc_cm_image(ntrfc-cm-heap-probe ${NTRFC_CM_FLASH_KIB} src/heap_probe.cpp)
 
 set(m ${NTRFC_CM_QEMU_MACHINE})

@@ -132,6 +132,12 @@ config::BoardConfig board_config_of(const Scenario6& s) {
     c.deadband[3 + i] = s.deadband_Nm;
   }
   c.lpf_cutoff_hz = s.lowpass_hz;
+  c.fma_law = s.fma_law;
+  c.fma_boost = s.fma_boost;
+  c.fma_boost_rate_linear = s.fma_boost_rate_m_per_s;
+  c.fma_boost_rate_angular = s.fma_boost_rate_rad_per_s;
+  c.fma_tau_d_s = s.fma_tau_d_s;
+  c.fma_damping_cap = s.fma_damping_cap;
   c.sigma_threshold = s.sigma_threshold;
   c.lambda_max = s.lambda_max;
   c.kP.assign(s.kP_Nm_per_rad.begin(), s.kP_Nm_per_rad.end());

@@ -28,6 +28,7 @@
 #include "ntrfc/sim/tune_1p.hpp"
 
 using namespace ntrfc::sim;
+using ntrfc::FmaLaw;
 using json = nlohmann::ordered_json;  // the keys in the order written
 
 namespace {
@@ -299,66 +300,108 @@ int cmd_paper(const Args& a) {
 }
 
 /// The tune options' --weights=TS,PO,PW.
-// The scenario against walls from soft to rigid: one row per k_E, the metrics after contact.
+// The scenario against walls from soft to rigid, under both FMA laws (the paper's and the shaped
+// law with the scenario's parameters): one row per law and k_E, the metrics after contact, the
+// stability of the linear contact loop and the goals of issue 15.
 int cmd_envsweep(const Args& a) {
   const ScenarioLoad l = load_or_report(a.scenario, a.overrides);
   if (!l.ok) return kExitBadInput;
   const Scenario1P& s = l.scenario;
-  std::vector<EnvSweepPoint> pts;
-  std::vector<std::vector<double>> traces;
-  for (double k : envsweep_stiffnesses()) {
-    traces.emplace_back();
-    pts.push_back(envsweep_point(s, k, &traces.back()));
+  struct Sweep {
+    FmaLaw law;
+    std::vector<EnvSweepPoint> pts;
+    std::vector<std::vector<double>> traces;
+  };
+  std::vector<Sweep> sweeps = {{FmaLaw::kPaper, {}, {}}, {FmaLaw::kShaped, {}, {}}};
+  int disagreements = 0;
+  for (Sweep& w : sweeps) {
+    Scenario1P sl = s;
+    sl.law = w.law;
+    for (double k : envsweep_stiffnesses()) {
+      w.traces.emplace_back();
+      w.pts.push_back(envsweep_point(sl, k, &w.traces.back()));
+      const ContactStability& st = w.pts.back().stability;
+      disagreements += !st.continuous_agrees() + !st.discrete_agrees();
+    }
   }
+  auto law_name = [](FmaLaw law) { return law == FmaLaw::kPaper ? "paper" : "shaped"; };
   std::ostringstream csv;
   csv.precision(9);
-  csv << "k_E,c_E,stable_eq9,contacted,t_contact_s,ts_s,overshoot_pct,wiggle_pct,peak_force_N,impact_reference_N,separations,"
-         "f_ss_N,f_ss_theory_N,steady_error_pct,settled\n";
+  csv << "law,k_E,c_E,branch,kappa,routh,max_re_s,jury,max_abs_z,contacted,t_contact_s,ts_s,overshoot_pct,wiggle_pct,peak_force_N,"
+         "impact_reference_N,first_force_N,wiggle_bound_pct,separations,f_ss_N,f_ss_theory_N,steady_error_pct,settled,goals_met\n";
   json rows = json::array();
-  for (const auto& p : pts) {
-    const auto& r = p.run;
-    csv << p.k_E_N_per_m << ',' << p.c_E_Ns_per_m << ',' << p.stable_eq9 << ',' << r.contacted << ',' << r.t_contact_s << ','
-        << r.metrics.ts_s << ',' << r.metrics.overshoot_pct << ',' << r.metrics.wiggle_pct << ',' << p.peak_force_N << ','
-        << p.impact_reference_N << ',' << r.separations << ',' << r.f_Mss_N << ',' << r.f_Mss_theory_N << ',' << p.steady_error_pct
-        << ',' << r.metrics.settled << "\n";
-    rows.push_back({{"k_E", p.k_E_N_per_m}, {"c_E", p.c_E_Ns_per_m}, {"stable_eq9", p.stable_eq9}, {"contacted", r.contacted},
-                    {"ts_s", num(r.metrics.ts_s)}, {"overshoot_pct", num(r.metrics.overshoot_pct)}, {"wiggle_pct", num(r.metrics.wiggle_pct)},
-                    {"peak_force_N", num(p.peak_force_N)}, {"impact_reference_N", num(p.impact_reference_N)},
-                    {"separations", r.separations}, {"f_ss_N", num(r.f_Mss_N)}, {"f_ss_theory_N", num(r.f_Mss_theory_N)},
-                    {"steady_error_pct", num(p.steady_error_pct)}, {"settled", r.metrics.settled}});
+  for (const Sweep& w : sweeps) {
+    for (const auto& p : w.pts) {
+      const auto& r = p.run;
+      const auto& st = p.stability;
+      csv << law_name(w.law) << ',' << p.k_E_N_per_m << ',' << p.c_E_Ns_per_m << ',' << to_string(st.law.branch) << ',' << p.kappa
+          << ',' << st.routh << ',' << st.max_re_s << ',' << st.jury << ',' << st.max_abs_z << ',' << r.contacted << ','
+          << r.t_contact_s << ',' << r.metrics.ts_s << ',' << r.metrics.overshoot_pct << ',' << r.metrics.wiggle_pct << ','
+          << p.peak_force_N << ',' << p.impact_reference_N << ',' << p.first_force_N << ',' << p.wiggle_bound_pct << ','
+          << r.separations << ',' << r.f_Mss_N << ',' << r.f_Mss_theory_N << ',' << p.steady_error_pct << ',' << r.metrics.settled
+          << ',' << p.goals.met() << "\n";
+      rows.push_back({{"law", law_name(w.law)}, {"k_E", p.k_E_N_per_m}, {"c_E", p.c_E_Ns_per_m}, {"branch", to_string(st.law.branch)},
+                      {"kappa", num(p.kappa)}, {"routh", st.routh}, {"max_re_s", num(st.max_re_s)}, {"jury", st.jury},
+                      {"max_abs_z", num(st.max_abs_z)}, {"contacted", r.contacted}, {"ts_s", num(r.metrics.ts_s)},
+                      {"overshoot_pct", num(r.metrics.overshoot_pct)}, {"wiggle_pct", num(r.metrics.wiggle_pct)},
+                      {"peak_force_N", num(p.peak_force_N)}, {"impact_reference_N", num(p.impact_reference_N)},
+                      {"first_force_N", num(p.first_force_N)}, {"wiggle_bound_pct", num(p.wiggle_bound_pct)},
+                      {"separations", r.separations}, {"f_ss_N", num(r.f_Mss_N)}, {"f_ss_theory_N", num(r.f_Mss_theory_N)},
+                      {"steady_error_pct", num(p.steady_error_pct)}, {"settled", r.metrics.settled}, {"goals_met", p.goals.met()},
+                      {"goals_missed", p.goals.missed()}});
+    }
   }
   if (!a.csv.empty()) {
     const std::string err = write_file_atomic(a.csv, csv.str());
     if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
   }
-  if (!a.traces.empty()) {  // t, then f_M at each k_E (the plot's traces)
+  if (!a.traces.empty()) {  // t, then f_M per law and k_E (the plot's traces)
     std::ostringstream tr;
     tr.precision(9);
     tr << "t_s";
-    for (const auto& p : pts) tr << ",f_M_kE_" << p.k_E_N_per_m;
+    for (const Sweep& w : sweeps)
+      for (const auto& p : w.pts) tr << ",f_M_" << law_name(w.law) << "_kE_" << p.k_E_N_per_m;
     tr << "\n";
-    for (std::size_t i = 0; i < traces.front().size(); ++i) {
+    const std::size_t n = sweeps.front().traces.front().size();
+    for (std::size_t i = 0; i < n; ++i) {
       tr << static_cast<double>(i) * s.dt_s();
-      for (const auto& t : traces) tr << ',' << (i < t.size() ? t[i] : 0.0);
+      for (const Sweep& w : sweeps)
+        for (const auto& t : w.traces) tr << ',' << (i < t.size() ? t[i] : 0.0);
       tr << "\n";
     }
     const std::string err = write_file_atomic(a.traces, tr.str());
     if (!err.empty()) { std::fprintf(stderr, "%s\n", err.c_str()); return kExitIo; }
   }
+  const json shaped_params = {{"boost", s.boost}, {"boost_rate", s.boost_rate_mps}, {"tau_d", s.tau_d_s}, {"damping_cap", s.damping_cap}};
   if (a.json) {
-    std::printf("%s\n", json{{"scenario", s.source}, {"k_F", s.k_F}, {"law", "paper"}, {"points", rows}}.dump().c_str());
+    std::printf("%s\n", json{{"scenario", s.source}, {"k_F", s.k_F}, {"shaped", shaped_params}, {"stability_disagreements", disagreements},
+                             {"points", rows}}
+                            .dump()
+                            .c_str());
     return 0;
   }
-  std::printf("1P against walls from soft to rigid (%s): k_F = %g m/(N s), approach %.3g m/s, c_E = k_E/1000, %g Hz; law: paper\n",
-              s.source.c_str(), s.k_F, s.op.rate_mps, s.control_rate_hz);
-  std::printf("%9s %6s %8s %8s %8s %10s %12s %5s %10s %8s\n", "k_E N/m", "Eq. 9", "TS s", "PO %", "PW %", "peak N",
-              "1-sample N", "sep", "f_ss N", "err %");
-  for (const auto& p : pts) {
-    const auto& r = p.run;
-    std::printf("%9.0f %6s %8.3f %8.2f %8.2f %10.3f %12.3f %5d %10.4f %8.3f\n", p.k_E_N_per_m, p.stable_eq9 ? "stable" : "UNSTABLE",
-                r.metrics.ts_s, r.metrics.overshoot_pct, r.metrics.wiggle_pct, p.peak_force_N, p.impact_reference_N, r.separations,
-                r.f_Mss_N, p.steady_error_pct);
+  std::printf("1P against walls from soft to rigid (%s): k_F = %g m/(N s), approach %.3g m/s, c_E = k_E/1000, %g Hz\n", s.source.c_str(),
+              s.k_F, s.op.rate_mps, s.control_rate_hz);
+  for (const Sweep& w : sweeps) {
+    if (w.law == FmaLaw::kPaper)
+      std::printf("law paper: xdot_M = xdot_C - k_F f_M\n");
+    else
+      std::printf("law shaped: beta %g, v_0 %g m/s, tau_d %g s, gamma %g (docs/contact-transients.md)\n", s.boost, s.boost_rate_mps,
+                  s.tau_d_s, s.damping_cap);
+    std::printf("%9s %6s %6s %6s %9s %6s %7s %7s %7s %8s %7s %8s %9s %4s %9s %7s  %s\n", "k_E N/m", "branch", "kappa", "Routh", "Re s max",
+                "Jury", "|z|max", "TS s", "PO %", "PW %", "peak N", "1-samp N", "PW bnd %", "sep", "f_ss N", "err %", "goals");
+    for (const auto& p : w.pts) {
+      const auto& r = p.run;
+      const auto& st = p.stability;
+      const std::string missed = p.goals.missed();
+      std::printf("%9.0f %6s %6.2f %6s %9.3f %6s %7.5f %7.3f %7.2f %8.2f %7.3f %8.3f %9.2f %4d %9.4f %7.3f  %s\n", p.k_E_N_per_m,
+                  to_string(st.law.branch), p.kappa, st.routh ? "stable" : "UNST", st.max_re_s, st.jury ? "stable" : "UNST",
+                  st.max_abs_z, r.metrics.ts_s, r.metrics.overshoot_pct, r.metrics.wiggle_pct, p.peak_force_N, p.impact_reference_N,
+                  p.wiggle_bound_pct, r.separations, r.f_Mss_N, p.steady_error_pct, missed.empty() ? "met" : ("missed: " + missed).c_str());
+    }
   }
+  std::printf("stability: %zu points, the continuous (Routh-Hurwitz) and discrete (Jury, %g Hz) verdicts against the roots: %d disagreements\n",
+              2 * envsweep_stiffnesses().size(), s.control_rate_hz, disagreements);
   return 0;
 }
 

@@ -40,6 +40,14 @@ config::Schema<Scenario1P> make_schema() {
   num("servo", "kD", [](S& x) -> double& { return x.kD; }, "N s/m", Range::non_negative(), "joint PD servo, derivative gain");
   num("fma", "k_F", [](S& x) -> double& { return x.k_F; }, "m/(N s)", Range::any(), "FMA gain (stable where Eq. 9 holds: k_F < 0)");
   num("fma", "deadband", [](S& x) -> double& { return x.deadband_N; }, "N", Range::non_negative(), "shrinking deadband half-width");
+  s.choice_at("fma", "law", {"paper", "shaped"}, [](S& x, int i) { x.law = static_cast<FmaLaw>(i); },
+              [](const S& x) { return static_cast<int>(x.law); },
+              "paper: xdot_M = xdot_C - k_F f_M; shaped: with the contact gain schedule and bounded force-rate damping");
+  auto opt = [&](const char* key, double& (*at)(S&), const char* unit, Range r, const char* doc) { s.number_at("fma", key, at, unit, std::move(r), doc); };
+  opt("boost", [](S& x) -> double& { return x.boost; }, "", Range::closed(0, 100), "shaped: beta, the schedule's extra gain (mu in [1, 1 + beta])");
+  opt("boost_rate", [](S& x) -> double& { return x.boost_rate_mps; }, "m/s", Range::closed(1e-6, 10), "shaped: v_0, the FMA rate |k_F f_M| at which the schedule is half on");
+  opt("tau_d", [](S& x) -> double& { return x.tau_d_s; }, "s", Range::closed(0, 10), "shaped: force-rate damping time constant");
+  opt("damping_cap", [](S& x) -> double& { return x.damping_cap; }, "", Range::closed(0, 1000), "shaped: gamma, the damping rate is at most gamma |xdot_A|; 0: no damping");
   num("operator", "rate", [](S& x) -> double& { return x.op.rate_mps; }, "m/s", Range::any(), "commanded rate after the ramp");
   num("operator", "ramp_time", [](S& x) -> double& { return x.op.ramp_time_s; }, "s", Range::non_negative(), "linear ramp from 0 to the rate");
   num("operator", "start_time", [](S& x) -> double& { return x.op.start_time_s; }, "s", Range::non_negative(), "when the ramp starts");

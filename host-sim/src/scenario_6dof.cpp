@@ -86,6 +86,12 @@ config::Schema<Scenario6> make_schema() {
   s.number("ntrfc", "sigma_threshold", &S::sigma_threshold, "", pos, "damped least squares below this sigma_min");
   s.number("ntrfc", "lambda_max", &S::lambda_max, "", nonneg, "the largest damping");
   s.flag("ntrfc", "payload_compensation", &S::payload_compensation, "subtract the holder's and the peg's weight");
+  s.choice("fma", "law", &S::fma_law, {"paper", "shaped"}, "paper: xdot_M = xdot_C - K_F F_M; shaped: docs/contact-transients.md");
+  s.number("fma", "boost", &S::fma_boost, "", Range::closed(0, 100), "shaped: beta, the schedule's extra gain");
+  s.number("fma", "boost_rate_in_per_s", &S::fma_boost_rate_m_per_s, "in/s", pos, "shaped: v_0 on the force axes", kMetrePerInch);
+  s.number("fma", "boost_rate_deg_per_s", &S::fma_boost_rate_rad_per_s, "deg/s", pos, "shaped: v_0 on the moment axes", kDeg);
+  s.number("fma", "tau_d_s", &S::fma_tau_d_s, "s", Range::closed(0, 10), "shaped: force-rate damping time constant");
+  s.number("fma", "damping_cap", &S::fma_damping_cap, "", Range::closed(0, 1000), "shaped: gamma, |damping rate| <= gamma |measured speed|");
   s.choice("operator", "master", &S::master, {"scripted", "phantom"}, "the script as written, or a PHANToM-like master held by a hand");
   s.array("operator", "linear_in_per_s", &S::linear_m_per_s, "in/s", any, "commanded rate per axis of {M}", kMetrePerInch);
   s.array("operator", "linear_start_s", &S::linear_start_s, "s", nonneg, "when each ramp starts");

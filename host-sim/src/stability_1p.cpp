@@ -135,16 +135,21 @@ std::vector<double> linear_contact_step(const Linear1PParams& p, double k_F, dou
 
 namespace ntrfc::sim {
 
-std::vector<double> free_motion_step_linear(const Linear1PParams& p, double step_m, double dt_s, int n) {
-  // m g'' + (c_A + kD) g' + kP g = step; the output is L_A = (kP g + kD g') / 1 per unit of g's input.
+HeldMassSpring held_mass_spring(double m, double c, double k, double T_s) {
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   M(0, 1) = 1.0;
-  M(1, 0) = -p.kP / p.m;
-  M(1, 1) = -(p.c_A + p.kD) / p.m;
-  M(1, 2) = 1.0 / p.m;
-  const Eigen::Matrix3d E = (M * dt_s).exp();
-  const Eigen::Matrix2d phi = E.topLeftCorner<2, 2>();
-  const Eigen::Vector2d gamma = E.topRightCorner<2, 1>();
+  M(1, 0) = -k / m;
+  M(1, 1) = -c / m;
+  M(1, 2) = 1.0 / m;
+  const Eigen::Matrix3d E = (M * T_s).exp();
+  return {E.topLeftCorner<2, 2>(), E.topRightCorner<2, 1>()};
+}
+
+std::vector<double> free_motion_step_linear(const Linear1PParams& p, double step_m, double dt_s, int n) {
+  // m g'' + (c_A + kD) g' + kP g = step; the output is L_A = (kP g + kD g') / 1 per unit of g's input.
+  const HeldMassSpring h = held_mass_spring(p.m, p.c_A + p.kD, p.kP, dt_s);
+  const Eigen::Matrix2d& phi = h.phi;
+  const Eigen::Vector2d& gamma = h.gamma;
   std::vector<double> y(static_cast<size_t>(n));
   Eigen::Vector2d g = Eigen::Vector2d::Zero();
   for (int i = 0; i < n; ++i) {

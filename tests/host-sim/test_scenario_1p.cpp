@@ -59,12 +59,33 @@ TEST(Scenario1P, CommandLineOverridesAnyField) {
 }
 
 TEST(Scenario1P, EveryFieldIsRequired) {
-  for (const std::string& field : ntrfc::sim::scenario_1p_fields()) {
-    const std::string key = field.substr(field.find('.') + 1);
+  // All but the FMA law's: a file that names no law gets the shaped law with its defaults.
+  for (const auto& f : ntrfc::sim::scenario_1p_schema().fields()) {
+    const std::string field = f.section + "." + f.key;
+    EXPECT_EQ(f.required, f.section != "fma" || f.key == "k_F" || f.key == "deadband") << field;
+    if (!f.required) continue;
+    const std::string key = f.key;
     const auto l = load_scenario_1p(mutated("(^|\\n)" + key + " = [^\\n]*", "$1"), {});
     EXPECT_FALSE(l.ok) << field;
     EXPECT_NE(l.error.find(field + ": missing"), std::string::npos) << l.error;
   }
+}
+
+TEST(Scenario1P, WithoutALawTheShapedLawWithItsDefaults) {
+  const auto l = load_scenario_1p(mutated("(^|\\n)law = [^\\n]*", "$1"), {});
+  ASSERT_TRUE(l.ok) << l.error;
+  EXPECT_EQ(l.scenario.law, ntrfc::FmaLaw::kShaped);
+  EXPECT_EQ(l.scenario.boost, 2.0);
+  EXPECT_EQ(l.scenario.tau_d_s, 0.01);
+  const auto paper = load_scenario_1p(std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml", {});
+  ASSERT_TRUE(paper.ok) << paper.error;
+  EXPECT_EQ(paper.scenario.law, ntrfc::FmaLaw::kPaper);  // the paper's file says so
+  const auto bad = load_scenario_1p(std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml", {"fma.law=adaptive"});
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error.find("fma.law"), std::string::npos) << bad.error;
+  const auto neg = load_scenario_1p(std::string(NTRFC_SOURCE_DIR) + "/host-sim/scenarios/1p_paper.toml", {"fma.tau_d=-1"});
+  EXPECT_FALSE(neg.ok);
+  EXPECT_NE(neg.error.find("fma.tau_d"), std::string::npos) << neg.error;
 }
 
 struct BadInput {
@@ -104,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"ramp_time = 1.0 ", "ramp_time = 1.0\nspeed = 3\n", "operator.speed: unknown field"},
         BadInput{"\\[run\\]", "[walls]\nn = 1\n[run]", "walls: unknown section"},
         BadInput{"duration = 5.0 ", "duration = = 5.0 ",
-                 "line 31: Error while parsing value: could not determine value type"},
+                 "line 32: Error while parsing value: could not determine value type"},
         // Text quoted from the file keeps the error on one line (found by tests/fuzz/fuzz_scenario).
         BadInput{"m = 1.0 ", "m = -n\n", "line 5: Error while parsing floating-point: expected 'nan', saw '-n\\x0A'"},
         BadInput{"contact = \"unilateral\"", "contact = \"a\\nb\"",

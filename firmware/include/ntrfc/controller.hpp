@@ -4,7 +4,8 @@
 //   check      any invalid or non-finite input -> hold (no new motion this tick)
 //   kinematics update(theta_A): pose, Jacobian J_M                 (kinematics policy)
 //   FMA        F_S - payload -> bias, low-pass, deadband in {S} (fma.hpp) -> F_M in {M}
-//   sum        xdot_F = K_F F_M; xdot_M = s xdot_C - xdot_F        (ntrfc_law.hpp)
+//   sum        xdot_M = s xdot_C - xdot_F: the paper law xdot_F = K_F F_M, or the shaped
+//              law (contact gain schedule, force-rate damping bounded by J_M thetadot_A)  (ntrfc_law.hpp)
 //   rate       thetadot_C = J_M^-1 xdot_M, damped near singularities, rate-limited
 //   integrate  theta_C += thetadot_C dt, clamped to the joint position limits
 //   servo      effort = kP (theta_C - theta_A) + kD (thetadot_C - thetadot_A)
@@ -122,6 +123,7 @@ class NtrfcController {
       if (!(p.xdot_M_max(i) > Scalar(0)) || !(p.xddot_M_max(i) > Scalar(0))) return ConfigStatus::kBadLaw;
     }
     if (!fma_.configure(p.fma, p.dt_s)) return ConfigStatus::kBadFma;
+    law_.configure(p.law, p.dt_s);  // validated above: cannot refuse
     params_ = p;
     // Limits left at their defaults cost nothing per step.
     const Scalar big = std::numeric_limits<Scalar>::max();
@@ -148,6 +150,7 @@ class NtrfcController {
     xdot_M_prev_.setZero();
     thetadot_prev_.setZero();
     fma_.reset();
+    law_.reset();
     kin_.reset();
     armed_ = true;
     return true;
@@ -203,7 +206,9 @@ class NtrfcController {
     kin_.update(in.theta_A);
     const CartVec F_S = fma_.step(kin_.compensate_payload(in.F_S, accel_M_));
     out.F_M = kin_.wrench_to_control_frame(F_S);
-    NtrfcRates<Scalar, kCart> rates = ntrfc_law(params_.law, in.xdot_C, out.F_M);
+    const CartVec xdot_A_M =
+        law_.uses_measured_twist() ? kin_.twist_in_control_frame(in.thetadot_A) : CartVec::Zero().eval();
+    NtrfcRates<Scalar, kCart> rates = law_.step(in.xdot_C, out.F_M, xdot_A_M);
     // Limits on the summed command: its speed, then its change per tick.
     if (limit_speed_) scale_to_rate_limits<Scalar, kCart>(rates.xdot_M, params_.xdot_M_max);
     for (int i = 0; limit_change_ && i < kCart; ++i) {
@@ -268,6 +273,7 @@ class NtrfcController {
   /// readings the effort is zero rather than computed from them.
   /// After a hold the next motion starts from rest (the rate limits ramp it up again).
   void hold(const Inputs& in, bool joints_valid, Outputs& out, StepStatus why) {
+    law_.reset();
     xdot_M_prev_.setZero();
     thetadot_prev_.setZero();
     out.theta_C = theta_C_;
@@ -283,6 +289,7 @@ class NtrfcController {
 
   Kinematics kin_;
   WrenchConditioner<Scalar, kCart> fma_;
+  NtrfcLaw<Scalar, kCart> law_;
   Params params_{};
   JointVec theta_C_ = JointVec::Zero();
   std::array<std::int64_t, static_cast<std::size_t>(kJoints)> remainder_{};  ///< fixed-point integration carry (integrate_rate)

@@ -10,6 +10,7 @@
 //   F = compensate_payload(F_S, accel_M)             minus the payload's wrench at this pose
 //   F_M = wrench_to_control_frame(F_S)               {S} -> {M}
 //   bool joint_rates(xdot_M, thetadot_max, thetadot) resolved rate, rate-limited
+//   xdot_A_M = twist_in_control_frame(thetadot_A)    J_M thetadot_A (the shaped FMA law's damping)
 //   sigma_min(), condition()                         telemetry
 #pragma once
 
@@ -37,6 +38,9 @@ struct IdentityKinematics {
     scale_to_rate_limits<Scalar, N>(thetadot, thetadot_max);
     return true;
   }
+
+  /// xdot_A = J thetadot_A with J = 1.
+  CartVec twist_in_control_frame(const JointVec& thetadot_A) const { return thetadot_A; }
 
   Scalar sigma_min() const { return Scalar(1); }
   Scalar condition() const { return Scalar(1); }

@@ -36,6 +36,9 @@ class MixedPrecisionKinematics {
     thetadot = out(r);
     return ok;
   }
+  CartVec twist_in_control_frame(const JointVec& thetadot_A) const {
+    return out(inner_.twist_in_control_frame(in(thetadot_A)));
+  }
   Scalar sigma_min() const { return Scalar(inner_.sigma_min()); }
   Scalar condition() const { return Scalar(inner_.condition()); }
   const Inner& inner() const { return inner_; }

@@ -1,43 +1,77 @@
 // The NTRFC law: force/moment accommodation (FMA) summed with the operator's rate command.
 //
+// law "paper" (Williams et al. 1999, Fig. 2):
 //   xdot_F = K_F F_M                   FMA rate, K_F diagonal (m/(N s), rad/(N m s))
-//   xdot_M = s xdot_C - xdot_F         summing junction (paper Fig. 2); s the operator-rate
-//                                      scaling, per axis (default 1)
+//   xdot_M = s xdot_C - xdot_F         summing junction; s the operator-rate scaling, per axis
 //
-// One mode and one gain set: nothing here knows whether the arm is in contact. In free motion
-// F_M is zero (or masked by the deadband upstream, see fma.hpp) and xdot_M = s xdot_C; in
-// contact the loop settles where s xdot_C = K_F F_M, i.e. F_Mss = s xdot_C / K_F (paper Eq. 7-8)
-// whatever the environment. The paper recommends setting the force amplification with s and
-// the transient with K_F. K_F is negative for stability (paper Eq. 9); a zero entry turns FMA
-// off on that axis.
+// law "shaped" (issue 15, docs/contact-transients.md), per axis of {M}:
+//   e      = s xdot_C - K_F F_M                        the paper law's rate
+//   mu     = 1 + beta |K_F F_M| / (|K_F F_M| + v_0)    contact gain schedule, 1 at F_M = 0
+//   a      = mu K_F tau_d (F_M[k] - F_M[k-1]) / T      force-rate damping
+//   d      = clamp(a, -gamma |xdot_A|, +gamma |xdot_A|) bounded by the measured speed in {M}
+//   xdot_M = mu e - d,   xdot_F = s xdot_C - xdot_M    (so xdot_M = s xdot_C - xdot_F holds for both)
+// Both keep the NTRFC's promises: in free motion (F_M = 0 this tick and the last) mu = 1 and
+// d = 0, so xdot_M = s xdot_C exactly; in steady contact (F_M constant) d = 0 and the loop rests
+// where e = 0, i.e. F_Mss = s xdot_C / K_F (paper Eq. 7-8) whatever the environment. Everything
+// is continuous in the inputs (no mode switch, no contact detection); the inputs are the wrench
+// and the joint rates (through J_M) only.
+//
+// An image too small for the shaped law (the Cortex-M3's fixed-point arm image: 1.9 KB of its
+// 64 KiB, which it does not have) is built with NTRFC_FMA_PAPER_ONLY: the shaped law is then
+// refused at configure (kBadLaw) and not compiled.
+//
+// One mode and one gain set: nothing here knows whether the arm is in contact. K_F is negative
+// for stability (paper Eq. 9; the shaped law's conditions in docs/contact-transients.md); a zero
+// entry turns FMA off on that axis.
 #pragma once
+
+#include <cstdint>
 
 #include "ntrfc/types.hpp"
 
 namespace ntrfc {
 
+enum class FmaLaw : std::uint8_t {
+  kPaper = 0,   ///< xdot_M = s xdot_C - K_F F_M
+  kShaped = 1,  ///< the paper law with a contact gain schedule and bounded force-rate damping
+};
+
 template <class Scalar, int NCart>
 struct NtrfcLawParams {
   Cartesian<Scalar, NCart> K_F = Cartesian<Scalar, NCart>::Zero();         ///< diagonal of K_F
   Cartesian<Scalar, NCart> rate_scale = Cartesian<Scalar, NCart>::Ones();  ///< operator-rate scaling
+  FmaLaw law = FmaLaw::kPaper;
+  // The shaped law's parameters (unused by the paper law).
+  Scalar boost = Scalar(0);  ///< beta >= 0: the schedule's extra gain, mu in [1, 1 + beta]
+  /// v_0 > 0 per axis (m/s, rad/s): the FMA rate |K_F F_M| at which the schedule is half on.
+  Cartesian<Scalar, NCart> boost_rate = Cartesian<Scalar, NCart>::Constant(Scalar(0.01));
+  Scalar tau_d_s = Scalar(0);      ///< >= 0: force-rate damping time constant
+  Scalar damping_cap = Scalar(0);  ///< gamma >= 0: |d| <= gamma |xdot_A| per axis; 0: no damping
 
-  /// K_F <= 0 and rate_scale >= 0 on every axis, all finite.
+  /// K_F <= 0 and rate_scale >= 0 on every axis, all finite; the shaped law's parameters in range.
   bool valid() const {
-    if (!all_finite(K_F) || !all_finite(rate_scale)) return false;
+    if (!all_finite(K_F) || !all_finite(rate_scale) || !all_finite(boost_rate)) return false;
     for (int i = 0; i < NCart; ++i) {
-      if (K_F(i) > Scalar(0) || rate_scale(i) < Scalar(0)) return false;
+      if (K_F(i) > Scalar(0) || rate_scale(i) < Scalar(0) || !(boost_rate(i) > Scalar(0))) return false;
     }
-    return true;
+#ifdef NTRFC_FMA_PAPER_ONLY
+    if (law != FmaLaw::kPaper) return false;
+#else
+    if (law != FmaLaw::kPaper && law != FmaLaw::kShaped) return false;
+#endif
+    return is_finite(boost) && is_finite(tau_d_s) && is_finite(damping_cap) && boost >= Scalar(0) &&
+           tau_d_s >= Scalar(0) && damping_cap >= Scalar(0);
   }
 };
 
 /// The rates the law produces in one step, all twists in {M} at the origin of {M}.
 template <class Scalar, int NCart>
 struct NtrfcRates {
-  Cartesian<Scalar, NCart> xdot_F;  ///< FMA rate K_F F_M
-  Cartesian<Scalar, NCart> xdot_M;  ///< resolved-rate input s xdot_C - xdot_F
+  Cartesian<Scalar, NCart> xdot_F;  ///< FMA rate: s xdot_C - xdot_M (K_F F_M for the paper law)
+  Cartesian<Scalar, NCart> xdot_M;  ///< resolved-rate input
 };
 
+/// The paper law (stateless).
 template <class Scalar, int NCart>
 NtrfcRates<Scalar, NCart> ntrfc_law(const NtrfcLawParams<Scalar, NCart>& p,
                                     const Cartesian<Scalar, NCart>& xdot_C,
@@ -47,5 +81,74 @@ NtrfcRates<Scalar, NCart> ntrfc_law(const NtrfcLawParams<Scalar, NCart>& p,
   r.xdot_M = p.rate_scale.cwiseProduct(xdot_C) - r.xdot_F;
   return r;
 }
+
+/// Either law with its state (the last tick's wrench, for the shaped law's force rate).
+template <class Scalar, int NCart>
+class NtrfcLaw {
+ public:
+  using CartVec = Cartesian<Scalar, NCart>;
+  using Params = NtrfcLawParams<Scalar, NCart>;
+
+  /// Valid params and dt_s > 0, else false (and nothing changes).
+  bool configure(const Params& p, Scalar dt_s) {
+    if (!p.valid() || !(dt_s > Scalar(0))) return false;
+    p_ = p;
+    tau_d_ticks_ = p.tau_d_s / dt_s;  // the force rate as a difference per tick: no N/s overflow in Q11.20
+    reset();
+    return true;
+  }
+  /// Forget the last wrench: the next step has no force rate (after enable or a hold).
+  void reset() {
+    F_prev_.setZero();
+    primed_ = false;
+  }
+  /// Whether step() reads the measured twist (the controller skips J_M thetadot_A otherwise).
+  bool uses_measured_twist() const {
+#ifdef NTRFC_FMA_PAPER_ONLY
+    return false;
+#else
+    return p_.law == FmaLaw::kShaped && p_.damping_cap > Scalar(0);
+#endif
+  }
+  const Params& params() const { return p_; }
+
+  /// One tick: operator rate, wrench in {M}, measured twist xdot_A in {M} (read only when
+  /// uses_measured_twist()).
+  NtrfcRates<Scalar, NCart> step(const CartVec& xdot_C, const CartVec& F_M, const CartVec& xdot_A_M) {
+#ifdef NTRFC_FMA_PAPER_ONLY
+    (void)xdot_A_M;
+    return ntrfc_law(p_, xdot_C, F_M);
+#else
+    if (p_.law != FmaLaw::kShaped) return ntrfc_law(p_, xdot_C, F_M);
+    NtrfcRates<Scalar, NCart> r;
+    const bool damp = uses_measured_twist() && primed_;
+    for (int i = 0; i < NCart; ++i) {
+      const Scalar cmd = p_.rate_scale(i) * xdot_C(i);
+      const Scalar fma = p_.K_F(i) * F_M(i);
+      const Scalar u = magnitude(fma);
+      const Scalar mu = Scalar(1) + p_.boost * (u / (u + p_.boost_rate(i)));
+      Scalar d = Scalar(0);
+      if (damp) {
+        const Scalar a = mu * (p_.K_F(i) * (F_M(i) - F_prev_(i))) * tau_d_ticks_;
+        const Scalar cap = p_.damping_cap * magnitude(xdot_A_M(i));
+        d = a > cap ? cap : (a < -cap ? -cap : a);
+      }
+      r.xdot_M(i) = mu * (cmd - fma) - d;
+      r.xdot_F(i) = cmd - r.xdot_M(i);
+    }
+    F_prev_ = F_M;
+    primed_ = true;
+    return r;
+#endif
+  }
+
+ private:
+  static Scalar magnitude(Scalar x) { return x < Scalar(0) ? -x : x; }
+
+  Params p_{};
+  Scalar tau_d_ticks_ = Scalar(0);
+  CartVec F_prev_ = CartVec::Zero();
+  bool primed_ = false;
+};
 
 }  // namespace ntrfc

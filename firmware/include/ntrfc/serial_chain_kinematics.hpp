@@ -99,6 +99,9 @@ class SerialChainKinematics {
     return rr_.solve(J_M_, xdot_M, thetadot_max, thetadot);
   }
 
+  /// The measured twist of {M} in {M}: J_M thetadot_A (at the pose of the last update()).
+  CartVec twist_in_control_frame(const JointVec& thetadot_A) const { return J_M_ * thetadot_A; }
+
   Scalar sigma_min() const { return rr_.telemetry().sigma_min; }
   Scalar condition() const { return rr_.telemetry().condition; }
   const ResolvedRateTelemetry<Scalar>& rate_telemetry() const { return rr_.telemetry(); }

@@ -252,6 +252,15 @@ Schema<BoardConfig> make_schema() {
   s.number("ntrfc", "sigma_threshold", &C::sigma_threshold, "", Range::closed(0, 1),
            "resolved rate (arms): damped least squares below this smallest singular value of J_M");
   s.number("ntrfc", "lambda_max", &C::lambda_max, "", Range::closed(0, 1), "resolved rate (arms): the largest damping");
+  s.choice("fma", "law", &C::fma_law, {"paper", "shaped"},
+           "paper: xdot_M = s xdot_C - K_F F_M; shaped: with the contact gain schedule and bounded force-rate damping (docs/contact-transients.md)");
+  s.number("fma", "boost", &C::fma_boost, "", Range::closed(0, 100), "shaped: beta, the schedule's extra gain (mu in [1, 1 + beta])");
+  s.number("fma", "boost_rate_linear", &C::fma_boost_rate_linear, "m/s", Range::closed(1e-7, 10),
+           "shaped: v_0 on the force axes, the FMA rate |K_F F_M| at which the schedule is half on");
+  s.number("fma", "boost_rate_angular", &C::fma_boost_rate_angular, "rad/s", Range::closed(1e-7, 10), "shaped: v_0 on the moment axes");
+  s.number("fma", "tau_d", &C::fma_tau_d_s, "s", Range::closed(0, 10), "shaped: force-rate damping time constant");
+  s.number("fma", "damping_cap", &C::fma_damping_cap, "", Range::closed(0, 1000),
+           "shaped: gamma, the damping rate is at most gamma times the measured speed per axis; 0: no damping");
   s.array("tool", "xyz", &C::tool_xyz_m, "m", Range::closed(-10, 10), "the tool point (origin of {M}) in the flange frame (arms)")
       .default_note = "the arm's";
   s.array("tool", "rpy", &C::tool_rpy_rad, "rad", Range::closed(-10, 10), "the tool frame's roll, pitch, yaw on the flange (arms)")

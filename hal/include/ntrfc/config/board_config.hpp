@@ -16,6 +16,7 @@
 
 #include "ntrfc/arms.hpp"
 #include "ntrfc/config/schema.hpp"
+#include "ntrfc/ntrfc_law.hpp"
 
 namespace ntrfc::config {
 
@@ -81,6 +82,14 @@ struct BoardConfig {
   double lpf_cutoff_hz = 0;       ///< the FMA low-pass corner (0: off)
   double sigma_threshold = 0.04;  ///< resolved rate: damped least squares below this sigma_min (arms)
   double lambda_max = 0.04;       ///< ... with at most this damping
+  // [fma] the FMA law (firmware/include/ntrfc/ntrfc_law.hpp, docs/contact-transients.md). The
+  // paper's by default on the boards: the shaped law is measured better on the 1P only so far.
+  FmaLaw fma_law = FmaLaw::kPaper;
+  double fma_boost = 2.0;                ///< beta
+  double fma_boost_rate_linear = 0.01;   ///< v_0 on the force axes, m/s
+  double fma_boost_rate_angular = 0.05;  ///< v_0 on the moment axes, rad/s
+  double fma_tau_d_s = 0.01;             ///< force-rate damping
+  double fma_damping_cap = 10.0;         ///< gamma
   // [tool] the tool point and frame on the flange, and the payload outboard of the sensor (arms)
   std::array<double, 3> tool_xyz_m{kNaN, kNaN, kNaN};    ///< NaN: the arm's
   std::array<double, 3> tool_rpy_rad{kNaN, kNaN, kNaN};  ///< NaN: the arm's

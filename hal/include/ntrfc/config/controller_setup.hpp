@@ -53,6 +53,11 @@ Params controller_params(const BoardConfig& c) {
     if (c.xddot_max > 0) p.xddot_M_max(i) = static_cast<S>(c.xddot_max);
   }
   p.fma.lpf_cutoff_hz = static_cast<S>(c.lpf_cutoff_hz);
+  p.law.law = c.fma_law;
+  p.law.boost = static_cast<S>(c.fma_boost);
+  for (int i = 0; i < kCart; ++i) p.law.boost_rate(i) = static_cast<S>(i < 3 ? c.fma_boost_rate_linear : c.fma_boost_rate_angular);
+  p.law.tau_d_s = static_cast<S>(c.fma_tau_d_s);
+  p.law.damping_cap = static_cast<S>(c.fma_damping_cap);
   for (int i = 0; i < kJoints; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     p.servo.kP(i) = static_cast<S>(c.kP[k]);

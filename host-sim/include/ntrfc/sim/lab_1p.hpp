@@ -21,6 +21,11 @@ NtrfcParams<Scalar, 1, 1> controller_params_1p(const Scenario1P& s) {
   NtrfcParams<Scalar, 1, 1> p;
   p.dt_s = static_cast<Scalar>(s.dt_s());
   p.law.K_F(0) = static_cast<Scalar>(s.k_F);
+  p.law.law = s.law;
+  p.law.boost = static_cast<Scalar>(s.boost);
+  p.law.boost_rate(0) = static_cast<Scalar>(s.boost_rate_mps);
+  p.law.tau_d_s = static_cast<Scalar>(s.tau_d_s);
+  p.law.damping_cap = static_cast<Scalar>(s.damping_cap);
   p.fma.deadband_S(0) = static_cast<Scalar>(s.deadband_N);
   p.servo.kP(0) = static_cast<Scalar>(s.kP);
   p.servo.kD(0) = static_cast<Scalar>(s.kD);

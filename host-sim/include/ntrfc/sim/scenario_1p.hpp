@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ntrfc/config/schema.hpp"
+#include "ntrfc/ntrfc_law.hpp"
 #include "ntrfc/sim/devices_1p.hpp"
 #include "ntrfc/sim/plant_1p.hpp"
 #include "ntrfc/sim/stability_1p.hpp"
@@ -25,6 +26,13 @@ struct Scenario1P {
   double kP = 500, kD = 75;
   double k_F = -0.0225;
   double deadband_N = 0;
+  /// The FMA law and the shaped law's parameters (firmware/include/ntrfc/ntrfc_law.hpp); a file
+  /// that does not name the law gets the shaped law (docs/contact-transients.md).
+  FmaLaw law = FmaLaw::kShaped;
+  double boost = 2.0;             ///< beta
+  double boost_rate_mps = 0.01;   ///< v_0, m/s
+  double tau_d_s = 0.01;          ///< force-rate damping, s
+  double damping_cap = 10.0;      ///< gamma
   RateProfile op;
   double control_rate_hz = 1000;
   double duration_s = 5;

@@ -10,6 +10,8 @@
 // name says its unit, and the loader converts at the edge.
 #pragma once
 
+#include "ntrfc/ntrfc_law.hpp"
+
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -90,6 +92,14 @@ struct Scenario6 {
   Arr3 K_F_ang_rad_per_Nms{};
   double deadband_N = 0, deadband_Nm = 0;
   double lowpass_hz = 0;
+  // [fma] the FMA law (docs/contact-transients.md); the paper's unless the file names another (the
+  // shaped law does not yet meet the corner's goals on the arm)
+  FmaLaw fma_law = FmaLaw::kPaper;
+  double fma_boost = 2.0;
+  double fma_boost_rate_m_per_s = 0.01 * 0.0254;  ///< file: boost_rate_in_per_s
+  double fma_boost_rate_rad_per_s = 0.05;
+  double fma_tau_d_s = 0.01;
+  double fma_damping_cap = 10.0;
   double sigma_threshold = 0.04, lambda_max = 0.04;
   bool payload_compensation = true;
 

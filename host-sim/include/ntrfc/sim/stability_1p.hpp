@@ -64,6 +64,13 @@ Eigen::Matrix3d linear_contact_matrix(const Linear1PParams& p, double k_F);
 
 namespace ntrfc::sim {
 
+/// m y'' + c y' + k y = u with u held over T (zero-order hold), exact: (y, y')+ = phi (y, y') + gamma u.
+struct HeldMassSpring {
+  Eigen::Matrix2d phi;
+  Eigen::Vector2d gamma;
+};
+HeldMassSpring held_mass_spring(double m, double c, double k, double T_s);
+
 /// Free-motion response of L_A to a step of L_C (paper Eq. 3, T(s) = (kD s + kP)/(m s^2 +
 /// (c_A + kD) s + kP)), exact discretisation, sampled every dt_s for n samples.
 std::vector<double> free_motion_step_linear(const Linear1PParams& p, double step_m, double dt_s, int n);
