@@ -22,7 +22,10 @@ def read(path):
     cols = {k: [] for k in rows[0]} if rows else {}
     for r in rows:
         for k, v in r.items():
-            cols[k].append(float(v) if v not in ("", "null") else float("nan"))
+            try:
+                cols[k].append(float(v) if v not in ("", "null") else float("nan"))
+            except ValueError:  # a word column (the law)
+                cols[k].append(v)
     return cols
 
 
@@ -154,37 +157,45 @@ def tune_plot(csv_path, png_path):
 
 def envsweep_plots(csv_path, traces_path, out):
     d, t = read(csv_path), read(traces_path)
-    fig, ax = plt.subplots(figsize=(9, 5))
-    for k, tc in zip(d["k_E"], d["t_contact_s"]):
-        col = t[f"f_M_kE_{k:g}"]
-        ts = [x - tc for x in t["t_s"]]
-        ax.plot(ts, [-f for f in col], label=f"k_E = {k:g} N/m", lw=1)
-    ax.set_xlim(-0.05, 3.0)
-    ax.set_xlabel("time after contact (s)")
-    ax.set_ylabel("contact force -f_M (N)")
-    ax.set_title("1P, the paper law (k_F = -0.0225 m/(N s)), walls from soft to rigid")
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    laws = [("paper", "the paper law"), ("shaped", "the shaped law")]
+    rows = {law: [i for i, x in enumerate(d["law"]) if x == law] for law, _ in laws}
+    fig, axes = plt.subplots(1, 2, figsize=(14, 5), sharey=True)
+    for ax, (law, title) in zip(axes, laws):
+        for i in rows[law]:
+            k, tc = d["k_E"][i], d["t_contact_s"][i]
+            col = t[f"f_M_{law}_kE_{k:g}"]
+            ax.plot([x - tc for x in t["t_s"]], [-f for f in col], label=f"k_E = {k:g} N/m", lw=1)
+        ax.set_xlim(-0.05, 2.5)
+        ax.set_xlabel("time after contact (s)")
+        ax.set_title(f"1P, {title} (k_F = -0.0225 m/(N s)), walls from soft to rigid")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("contact force -f_M (N)")
+    axes[0].set_ylim(-1, 20)
     p1 = save(fig, out, "envsweep_force.png")
-    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
-    k = d["k_E"]
-    a1.plot(k, d["ts_s"], marker="o", label="T_S after contact")
-    a1.set_ylabel("T_S (s)")
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(8, 10), sharex=True)
+    for law, title in laws:
+        r = rows[law]
+        k = [d["k_E"][i] for i in r]
+        pick = lambda name: [d[name][i] for i in r]  # noqa: E731
+        m = "o" if law == "paper" else "s"
+        a1.plot(k, pick("ts_s"), marker=m, label=f"T_S, {title}")
+        a2.plot(k, pick("overshoot_pct"), marker=m, label=f"% overshoot, {title}")
+        a2.plot(k, pick("wiggle_pct"), marker=m, ls="--", label=f"% wiggle, {title}")
+        a3.plot(k, pick("peak_force_N"), marker=m, label=f"peak |f_M|, {title}")
+    r = rows["shaped"]
+    a2.plot([d["k_E"][i] for i in r], [d["wiggle_bound_pct"][i] for i in r], ls=":", c="k", label="wiggle bound of the first contact sample")
+    a3.plot([d["k_E"][i] for i in r], [d["impact_reference_N"][i] for i in r], ls=":", c="k", label="one-sample reference k_E v T + |f_ss|")
     a1.axhline(1.0, ls=":", c="k", lw=0.8)
-    a1.legend()
-    a2.plot(k, d["overshoot_pct"], marker="o", label="% overshoot")
-    a2.plot(k, d["wiggle_pct"], marker="s", label="% wiggle")
+    a1.set_ylabel("T_S after contact (s)")
     a2.set_yscale("symlog", linthresh=1)
     a2.set_ylabel("% of f_ss")
-    a2.legend()
-    a3.plot(k, d["peak_force_N"], marker="o", label="peak |f_M|")
-    a3.plot(k, d["impact_reference_N"], ls="--", label="one-sample reference k_E v T + |f_ss|")
     a3.set_ylabel("force (N)")
     a3.set_xscale("log")
     a3.set_xlabel("k_E (N/m), c_E = k_E/1000")
-    a3.legend()
     for a in (a1, a2, a3):
         a.grid(True, which="both", alpha=0.3)
+        a.legend(fontsize=7)
     p2 = save(fig, out, "envsweep_metrics.png")
     return [p1, p2]
 

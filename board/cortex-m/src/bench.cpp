@@ -109,21 +109,34 @@ void report(const char* key, const char* what, const PathResult& r) {
 
 // --- the paths -----------------------------------------------------------------------------
 
+// The shaped FMA law with the 1P's parameters (docs/contact-transients.md).
+template <class Law>
+void set_shaped(Law& law) {
+  using S = decltype(law.boost);
+  law.law = FmaLaw::kShaped;
+  law.boost = S(2);
+  law.boost_rate.setConstant(S(0.01f));
+  law.tau_d_s = S(0.01f);
+  law.damping_cap = S(10);
+}
+
 template <class Scalar>
 struct OneP {
   using Controller = NtrfcController<Scalar, IdentityKinematics<Scalar, 1>>;
   Controller ctl;
   typename Controller::Inputs in;
   typename Controller::Outputs out;
-  bool setup() {
+  bool setup(bool shaped = false) {
     typename Controller::Params p;
     p.law.K_F(0) = Scalar(-0.0225f);
+    if (shaped) set_shaped(p.law);
     p.servo.kP(0) = Scalar(500);
     p.servo.kD(0) = Scalar(75);
     in.master_ok = in.ft_ok = in.joints_ok = true;
     in.xdot_C(0) = Scalar(0.1f);
     in.F_S(0) = Scalar(-4.4f);
     in.theta_A(0) = Scalar(0.104f);
+    in.thetadot_A(0) = Scalar(0.01f);  // the damping's cap is computed from it
     return ctl.configure(p) == ConfigStatus::kOk && ctl.reset(in.theta_A);
   }
 };
@@ -187,10 +200,13 @@ struct SixDof {
   Controller ctl{Kin(bench::merlin_config<Scalar>())};
   typename Controller::Inputs in;
   typename Controller::Outputs out;
-  bool setup(bool singular) {
+  bool setup(bool singular, bool shaped = false) {
     const Joints<Scalar, 6> q = bench::pose<Scalar>(singular);
     in = bench::inputs<Scalar>(q);
-    return ctl.configure(bench::params<Scalar>(ctl.kinematics())) == ConfigStatus::kOk && ctl.reset(q);
+    in.thetadot_A.setConstant(Scalar(0.01f));
+    auto p = bench::params<Scalar>(ctl.kinematics());
+    if (shaped) set_shaped(p.law);
+    return ctl.configure(p) == ConfigStatus::kOk && ctl.reset(q);
   }
 };
 
@@ -221,6 +237,10 @@ bool bench_scalar(const Meter& m, const char* scalar) {
   if (!g_1p<Scalar>.setup() || !g_1p_tick<Scalar>.setup()) return false;
   report("1p-step", "1P step", measure(m, step_1p<Scalar>));
   report("1p-tick", "1P board tick (devices, supervisor, step, command)", measure(m, tick_1p<Scalar>));
+  if (!g_1p<Scalar>.setup(true)) return false;
+  report("1p-step-shaped", "1P step, shaped FMA law", measure(m, step_1p<Scalar>));
+  if (!g_6dof<Scalar>.setup(false, true)) return false;
+  report("6dof-nominal-shaped", "6-dof step, nominal, shaped FMA law", measure(m, step_6dof<Scalar>));
   if (!g_6dof<Scalar>.setup(false)) return false;
   const PathResult nominal = measure(m, step_6dof<Scalar>);
   report("6dof-nominal", "6-dof step, nominal", nominal);
@@ -243,6 +263,8 @@ bool bench_fixed(const Meter& m) {
   if (!g_1p<Q20>.setup() || !g_1p_tick<Q20>.setup()) return false;
   report("1p-step", "1P step", measure(m, step_1p<Q20>));
   report("1p-tick", "1P board tick (devices, supervisor, step, command)", measure(m, tick_1p<Q20>));
+  if (!g_1p<Q20>.setup(true)) return false;
+  report("1p-step-shaped", "1P step, shaped FMA law", measure(m, step_1p<Q20>));
   return fixed_overflows() == 0;
 }
 #elif defined(NTRFC_CM_BENCH_FIXED)
