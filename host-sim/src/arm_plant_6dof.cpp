@@ -308,7 +308,7 @@ std::string ArmPlant6::load(const Scenario6& s) {
     const double J = M[static_cast<size_t>(a * m_->nv + a)];
     amps_.kp(i) = J * w * w;
     amps_.kd(i) = 2 * s.damping_ratio * J * w;
-    amps_.ki(i) = amps_.kp(i) * w / 10;
+    amps_.ki(i) = amps_.kp(i) * w * s.integral_ratio;
     amps_.integral(i) = amps_.ki(i) > 0 ? d_->qfrc_bias[a] / amps_.ki(i) : 0;
     amps_.target(i) = amps_.target_prev(i) = s.start_q_rad[static_cast<size_t>(i)];
   }

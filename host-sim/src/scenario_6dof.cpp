@@ -71,6 +71,8 @@ config::Schema<Scenario6> make_schema() {
   s.choice("servo", "mode", &S::servo_mode, {"csp", "torque"}, "position-mode amplifiers, or the firmware's PD through torque commands");
   s.number("servo", "bandwidth_hz", &S::bandwidth_hz, "Hz", pos, "CSP position loop bandwidth");
   s.number("servo", "damping_ratio", &S::damping_ratio, "", pos, "CSP position loop damping");
+  s.number("servo", "integral_ratio", &S::integral_ratio, "", Range::closed(0, 10),
+           "CSP position loop integral gain, ki = kp w integral_ratio (w = 2 pi bandwidth; 0: none, gravity then sags)");
   s.array("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, "deg/s", pos, "joint rate limits", kDeg).default_note = "the arm's";
   s.array("servo", "torque_limit_Nm", &S::torque_limit_Nm, "N m", pos, "amplifier torque limits").default_note = "the arm's";
   s.number("servo", "following_error_deg", &S::following_error_rad, "deg", pos, "the amplifiers' own following-error fault", kDeg);

@@ -126,6 +126,25 @@ TEST(Sim6Paper, ZOnlySteadyForce) {
   EXPECT_LT(std::abs(r.F_ss_N[1]), 1.0);
 }
 
+// The shaped FMA law (issue 15, docs/contact-transients.md) on the arm: the steady forces stay
+// v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.6 N under the paper law -> the
+// shaped one), and the corner's transient does not chatter (the tick-to-tick joint-rate change
+// stays within 3x the paper law's; with the 1P's force-rate damping it was 20x).
+TEST(Sim6Paper, ShapedLawOnTheArm) {
+#ifdef NTRFC_SANITIZE
+  GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";
+#endif
+  const Summary6 z_paper = run_6dof(load("6dof_z.toml"));
+  const Summary6 z = run_6dof(load("6dof_z.toml", {"fma.law=shaped"}));
+  expect_steady_forces(z, 1.0, "z only, shaped");
+  EXPECT_LT(z.F_pp_N[2], 0.25 * z_paper.F_pp_N[2]);
+  const Summary6 c_paper = run_6dof(load("6dof_corner.toml"));
+  const Summary6 c = run_6dof(load("6dof_corner.toml", {"fma.law=shaped"}));
+  expect_steady_forces(c, 3.0, "corner, shaped");
+  EXPECT_LT(c.max_rate_step_rad_s, 3 * c_paper.max_rate_step_rad_s);
+  EXPECT_LT(c.F_pp_N[2], c_paper.F_pp_N[2]);  // Z's stick-slip: smaller, not gone (README)
+}
+
 // The same corner with the float instantiation of the core, and with the firmware's PD closing
 // the joint loops through torque commands instead of position-mode amplifiers (a softer servo:
 // it settles later, so the run is longer).

@@ -81,6 +81,7 @@ struct Scenario6 {
   ServoMode servo_mode = ServoMode::kCsp;
   double bandwidth_hz = 20;           ///< CSP position loop
   double damping_ratio = 1.0;
+  double integral_ratio = 0.1;      ///< the CSP loop's integral gain ki = kp w integral_ratio (holds gravity)
   Arr6 velocity_limit_rad_s = nan6();  ///< file: velocity_limit_deg_s; the arm's joint rate limits
   Arr6 torque_limit_Nm = nan6();       ///< estimates (docs/sim-6dof.md)
   double following_error_rad = 0.05;  ///< file: following_error_deg
@@ -94,12 +95,14 @@ struct Scenario6 {
   double lowpass_hz = 0;
   // [fma] the FMA law (docs/contact-transients.md); the paper's unless the file names another (the
   // shaped law does not yet meet the corner's goals on the arm)
+  // shaped, the arm's measured best (docs/contact-transients.md): the force-rate damping off, as
+  // on the arm it chatters on slip events (tick-to-tick rate steps 1.3 rad/s with the 1P's cap 10)
   FmaLaw fma_law = FmaLaw::kPaper;
-  double fma_boost = 2.0;
-  double fma_boost_rate_m_per_s = 0.01 * 0.0254;  ///< file: boost_rate_in_per_s
+  double fma_boost = 5.0;
+  double fma_boost_rate_m_per_s = 0.03 * 0.0254;  ///< file: boost_rate_in_per_s
   double fma_boost_rate_rad_per_s = 0.05;
   double fma_tau_d_s = 0.01;
-  double fma_damping_cap = 10.0;
+  double fma_damping_cap = 0.0;
   double sigma_threshold = 0.04, lambda_max = 0.04;
   bool payload_compensation = true;
 
