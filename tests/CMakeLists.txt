@@ -28,7 +28,8 @@ ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_fma_law.cpp
   firmware/test_arms.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
-ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp)
+ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fma_law.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/test_contact_stability.cpp)
 
 # The HAL against the protocol-level emulators of host-sim (header-only: the drive, the ATI board).
 ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
