@@ -2,7 +2,6 @@
 add_library(ntrfc_sim STATIC
   src/plant_1p.cpp
   src/stability_1p.cpp
-  src/contact_stability.cpp
   src/metrics.cpp
   src/scenario_1p.cpp
   src/run_1p.cpp
@@ -10,7 +9,7 @@ add_library(ntrfc_sim STATIC
   src/envsweep_1p.cpp
   src/report_io.cpp)
 target_include_directories(ntrfc_sim PUBLIC include)
-ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/contact_stability.cpp)
+ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/stability_1p.cpp)
 target_link_libraries(ntrfc_sim PUBLIC ntrfc::hal ntrfc::firmware ntrfc::config Eigen3::Eigen
                       PRIVATE Threads::Threads)
 target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)

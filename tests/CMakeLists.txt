@@ -29,7 +29,7 @@ ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_arms.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp
-                   ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fma_law.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/test_contact_stability.cpp)
+                   ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fma_law.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/test_stability_1p.cpp)
 
 # The HAL against the protocol-level emulators of host-sim (header-only: the drive, the ATI board).
 ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
@@ -58,8 +58,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     host-sim/test_scenario_1p.cpp
     host-sim/test_closed_loop_1p.cpp
     host-sim/test_fixed_budget_1p.cpp
-    host-sim/test_envsweep_1p.cpp
-    host-sim/test_contact_stability.cpp)
+    host-sim/test_envsweep_1p.cpp)
 
   # Fault injection on the 1P laboratory through CAN: invariants on every tick (issue 7).
   ntrfc_test(test_fault_injection LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_fault_injection_1p.cpp)

@@ -21,6 +21,8 @@
 // the force read at the tick, L_C integrated and the PD effort applied at once; state x, x',
 // L_C and last tick's force), its characteristic polynomial from the matrix (Faddeev-LeVerrier)
 // judged by the Jury (Schur-Cohn) test, checked against the matrix's eigenvalues.
+// (Implemented in host-sim/src/stability_1p.cpp, with the paper law's analysis: one translation unit
+// for Eigen's eigensolvers.)
 #pragma once
 
 #include <string>
