@@ -88,7 +88,7 @@ def axis_metrics(c, summary):
     time from it until f stays within +-5% of v/K_F, the overshoot, and the wiggle of the last 4 s
     (+-(max - min)/2 of the mean, %)."""
     t = c["t_s"]
-    gaps = summary.get("corner_gap_m") or [0.008, 0.010, 0.008]
+    gaps = summary["corner_gap_m"]  # the run's own (ntrfc-6dof run --json)
     out = []
     for i, (a, _) in enumerate(AXES):
         target = summary["F_theory_N"][i]

@@ -23,13 +23,17 @@ std::string EnvSweepGoals::missed() const {
   return s;
 }
 
+namespace {
+ShapedLawParams shaped_params_of(const Scenario1P& s) { return {s.boost, s.boost_rate_mps, s.tau_d_s, s.damping_cap}; }
+}  // namespace
+
 LinearLaw linear_law_of(const Scenario1P& s) {
   if (s.law == FmaLaw::kPaper) {
     LinearLaw l;
     l.k_F = s.k_F;
     return l;
   }
-  return shaped_branch_at(ShapedLawParams{s.boost, s.boost_rate_mps, s.tau_d_s, s.damping_cap}, s.k_F, s.op.rate_mps, s.plant.k_E);
+  return shaped_branch_at(shaped_params_of(s), s.k_F, s.op.rate_mps, s.plant.k_E);
 }
 
 EnvSweepPoint envsweep_point(const Scenario1P& base, double k_E_N_per_m, std::vector<double>* f_M) {
@@ -43,7 +47,7 @@ EnvSweepPoint envsweep_point(const Scenario1P& base, double k_E_N_per_m, std::ve
   const LinearLaw law = linear_law_of(s);
   p.stability = contact_stability(s.linear(), law, s.dt_s());
   if (s.law == FmaLaw::kShaped)
-    p.kappa = damping_ratio_kappa(ShapedLawParams{s.boost, s.boost_rate_mps, s.tau_d_s, s.damping_cap}, s.k_F, law.mu, s.plant.k_E);
+    p.kappa = damping_ratio_kappa(shaped_params_of(s), s.k_F, law.mu, s.plant.k_E);
   std::vector<double> f;
   p.run = run_1p_force(s, f);
   const std::size_t i0 = static_cast<std::size_t>(std::llround(p.run.t_contact_s * s.control_rate_hz));

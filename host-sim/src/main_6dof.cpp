@@ -54,6 +54,7 @@ json summary_json(const Scenario6& s, const Summary6& r) {
   constexpr double kDeg = 180 / 3.14159265358979323846;
   json o{{"scenario", s.source},
          {"environment", env_name(s.environment)},
+         {"corner_gap_m", arr(s.corner_gap_m)},
          {"scalar", to_string(s.scalar)},
          {"servo", s.servo_mode == ServoMode::kCsp ? "csp" : "torque"},
          {"master", s.master == MasterKind::kScripted ? "scripted" : "phantom"},
