@@ -23,6 +23,17 @@ CharPoly3 contact_char_poly(const Linear1PParams& p, double k_F) {
   };
 }
 
+// Eigen's eigensolver and matrix exponential, instantiated once on dynamic-size matrices: each
+// fixed size instantiates them again (this unit was the slowest compile of the host build).
+std::vector<std::complex<double>> eigenvalues(const Eigen::MatrixXd& A) {
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
+  return {ev.data(), ev.data() + ev.size()};
+}
+
+namespace {
+Eigen::MatrixXd expm(const Eigen::MatrixXd& M) { return M.exp(); }
+}  // namespace
+
 std::array<std::complex<double>, 3> roots(const CharPoly3& c) {
   Eigen::Matrix3d companion = Eigen::Matrix3d::Zero();
   companion(0, 0) = -c.a2 / c.a3;
@@ -30,9 +41,8 @@ std::array<std::complex<double>, 3> roots(const CharPoly3& c) {
   companion(0, 2) = -c.a0 / c.a3;
   companion(1, 0) = 1.0;
   companion(2, 1) = 1.0;
-  const Eigen::EigenSolver<Eigen::Matrix3d> es(companion, false);
-  const auto ev = es.eigenvalues();
-  return {ev(0), ev(1), ev(2)};
+  const std::vector<std::complex<double>> ev = eigenvalues(companion);
+  return {ev[0], ev[1], ev[2]};
 }
 
 RouthConditions routh_conditions(const Linear1PParams& p) {
@@ -124,7 +134,7 @@ std::vector<double> linear_contact_step(const Linear1PParams& p, double k_F, dou
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
   M.topLeftCorner<3, 3>() = A;
   M.topRightCorner<3, 1>() = B;
-  const Eigen::Matrix4d E = (M * dt_s).exp();
+  const Eigen::Matrix4d E = expm(M * dt_s);
   const Eigen::Matrix3d phi = E.topLeftCorner<3, 3>();
   const Eigen::Vector3d gamma = E.topRightCorner<3, 1>();
   std::vector<double> f(static_cast<size_t>(n));
@@ -146,7 +156,7 @@ HeldMassSpring held_mass_spring(double m, double c, double k, double T_s) {
   M(1, 0) = -k / m;
   M(1, 1) = -c / m;
   M(1, 2) = 1.0 / m;
-  const Eigen::Matrix3d E = (M * T_s).exp();
+  const Eigen::Matrix3d E = expm(M * T_s);
   return {E.topLeftCorner<2, 2>(), E.topRightCorner<2, 1>()};
 }
 
@@ -316,8 +326,7 @@ ContactStability contact_stability(const Linear1PParams& p, const LinearLaw& law
   for (const auto& r : roots(c)) s.max_re_s = std::fmax(s.max_re_s, r.real());
   const Eigen::Matrix4d A = sampled_contact_matrix(p, law, T);
   s.jury = jury_stable(char_poly(A));
-  const Eigen::EigenSolver<Eigen::Matrix4d> es(A, false);
-  for (int i = 0; i < 4; ++i) s.max_abs_z = std::fmax(s.max_abs_z, std::abs(es.eigenvalues()(i)));
+  for (const std::complex<double>& z : eigenvalues(A)) s.max_abs_z = std::fmax(s.max_abs_z, std::abs(z));
   return s;
 }
 

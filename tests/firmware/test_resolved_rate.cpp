@@ -25,7 +25,11 @@ J6 jac(const M6& m, const Q& q) {
   return rotate_jacobian<double, 6>(forward_kinematics<double, 6>(m, q).R, J);  // {M} = the flange
 }
 
-double sigma_min(const J6& J) { return Eigen::JacobiSVD<J6>(J).singularValues()(5); }
+// The reference decompositions on dynamic-size matrices: Eigen compiles each once (on the fixed
+// sizes this unit took over a minute to compile, the longest of the test suites).
+using SvdX = Eigen::JacobiSVD<Eigen::MatrixXd>;
+
+double sigma_min(const J6& J) { return SvdX(Eigen::MatrixXd(J)).singularValues()(5); }
 
 /// The joint-j value in [lo, hi] where sigma_min is smallest (scan, then golden section).
 double find_singular(const M6& m, Q q, int j, double lo, double hi) {
@@ -48,9 +52,9 @@ double find_singular(const M6& m, Q q, int j, double lo, double hi) {
 /// The paper's scheme: Gaussian elimination, switched to an SVD pseudoinverse (singular values
 /// below the threshold dropped) in the singular neighbourhood.
 Q paper_switch(const J6& J, const Twist<double>& xdot, double eps) {
-  const Eigen::JacobiSVD<J6> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.singularValues()(5) >= eps) return J.partialPivLu().solve(xdot);
-  Vec<double, 6> s = svd.singularValues();
+  const SvdX svd(Eigen::MatrixXd(J), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.singularValues()(5) >= eps) return Eigen::MatrixXd(J).partialPivLu().solve(Eigen::VectorXd(xdot));
+  Eigen::VectorXd s = svd.singularValues();
   for (int i = 0; i < 6; ++i) s(i) = s(i) >= eps ? 1 / s(i) : 0;
   return svd.matrixV() * s.asDiagonal() * svd.matrixU().transpose() * xdot;
 }
@@ -85,7 +89,7 @@ PathResult run_path(const M6& m, Q q0, int j, double center, double half_width, 
       r.switch_max_step = std::max(r.switch_max_step, (sw - prev_sw).norm());
     }
     r.max_rate = std::max(r.max_rate, qd.norm());
-    const Q lu = J.partialPivLu().solve(xdot);
+    const Q lu = Eigen::MatrixXd(J).partialPivLu().solve(Eigen::VectorXd(xdot));
     if (lu.allFinite()) r.lu_max_rate = std::max(r.lu_max_rate, lu.norm());
     prev = qd;
     prev_sw = sw;
@@ -112,7 +116,7 @@ TEST_P(SingularPaths, BoundedAndContinuous) {
   ASSERT_LT(sigma_min(jac(m, q)), 1e-6) << "no singularity found for " << c.name;
 
   // The command: the direction the arm loses at the singularity plus a generic part.
-  const Eigen::JacobiSVD<J6> svd(jac(m, q), Eigen::ComputeFullU);
+  const SvdX svd(Eigen::MatrixXd(jac(m, q)), Eigen::ComputeFullU);
   Twist<double> xdot = 0.05 * svd.matrixU().col(5) + 0.02 * Twist<double>::Ones();
   // Wide enough to start and end in the regular workspace (sigma_min >= 1.5 eps).
   const double eps = ResolvedRateParams<double>{}.sigma_threshold;
@@ -179,7 +183,7 @@ TEST(ResolvedRate, RedundantArmGivesTheMinimumNormSolution) {
   Joints<double, 7> qd;
   ASSERT_TRUE(rr.solve(J, xdot, Joints<double, 7>::Constant(1e9), qd));
   EXPECT_EQ(rr.telemetry().lambda, 0.0);
-  const Joints<double, 7> expect = J.completeOrthogonalDecomposition().pseudoInverse() * xdot;
+  const Joints<double, 7> expect = Eigen::MatrixXd(J).completeOrthogonalDecomposition().pseudoInverse() * Eigen::VectorXd(xdot);
   EXPECT_LT((qd - expect).norm(), 1e-10);
   EXPECT_LT((J * qd - xdot).norm(), 1e-10);
 }

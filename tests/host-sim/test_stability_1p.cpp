@@ -1,14 +1,13 @@
 // The paper law's linear contact loop (Eq. 6, Eq. 9), and both FMA laws' loops
 // (contact_stability.hpp): the closed-form cubics against an independently derived state matrix,
 // the sampled loop against the continuous one, the Jury test and the Faddeev-LeVerrier polynomial,
-// and the paper law's verdict against Eq. 9. One translation unit: Eigen's eigensolvers once.
+// and the paper law's verdict against Eq. 9. Eigen's eigensolver is the library's (sim::eigenvalues), compiled once there.
 #include "ntrfc/sim/stability_1p.hpp"
 
 #include <cmath>
 #include <complex>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "ntrfc/sim/contact_stability.hpp"
@@ -39,10 +38,10 @@ TEST(Stability1P, Eq6MatchesTheStateSpaceModel) {
   // two independent derivations of the same closed loop.
   for (const auto& p : {kSoft, kStiff, kHeavy}) {
     for (double k : {-1.0, -0.1, -0.0225, -0.0041, -1e-4, 0.05}) {
-      auto ev = Eigen::EigenSolver<Eigen::Matrix3d>(linear_contact_matrix(p, k), false).eigenvalues();
+      const auto ev = eigenvalues(linear_contact_matrix(p, k));
       auto r = roots(contact_char_poly(p, k));
       std::vector<double> a, b;
-      for (int i = 0; i < 3; ++i) { a.push_back(ev(i).real() + 1e3 * ev(i).imag()); b.push_back(r[i].real() + 1e3 * r[i].imag()); }
+      for (int i = 0; i < 3; ++i) { a.push_back(ev[i].real() + 1e3 * ev[i].imag()); b.push_back(r[i].real() + 1e3 * r[i].imag()); }
       std::sort(a.begin(), a.end());
       std::sort(b.begin(), b.end());
       for (int i = 0; i < 3; ++i) EXPECT_NEAR(a[i], b[i], 1e-6 * (1 + std::fabs(a[i]))) << "k_F " << k;
@@ -139,10 +138,10 @@ TEST(ContactStability, TheCubicsRootsAreTheStateMatrixsEigenvalues) {
   for (double k : {1e2, 1e3, 1e4, 1e5}) {
     for (const LinearLaw& law : laws()) {
       const auto r = roots(contact_char_poly(wall(k), law));
-      const Eigen::EigenSolver<Eigen::Matrix3d> es(contact_state_matrix(wall(k), law), false);
+      const auto ev = eigenvalues(contact_state_matrix(wall(k), law));
       for (const auto& z : r) {
         double best = INFINITY;
-        for (int i = 0; i < 3; ++i) best = std::fmin(best, std::abs(es.eigenvalues()(i) - z));
+        for (int i = 0; i < 3; ++i) best = std::fmin(best, std::abs(ev[static_cast<size_t>(i)] - z));
         EXPECT_LT(best, 1e-6 * std::fmax(1.0, std::abs(z))) << k << " " << to_string(law.branch) << " " << z;
       }
     }
@@ -167,9 +166,9 @@ TEST(ContactStability, TheSlowPoleSampledIsTheContinuousOne) {
       double s0 = -INFINITY;
       for (const auto& z : roots(contact_char_poly(wall(k), law)))
         if (std::fabs(z.imag()) < 1e-9) s0 = std::fmax(s0, z.real());
-      const Eigen::EigenSolver<Eigen::Matrix4d> es(sampled_contact_matrix(wall(k), law, 1e-3), false);
+      const auto ev = eigenvalues(sampled_contact_matrix(wall(k), law, 1e-3));
       double best = INFINITY;
-      for (int i = 0; i < 4; ++i) best = std::fmin(best, std::abs(es.eigenvalues()(i) - std::exp(s0 * 1e-3)));
+      for (int i = 0; i < 4; ++i) best = std::fmin(best, std::abs(ev[static_cast<size_t>(i)] - std::exp(s0 * 1e-3)));
       EXPECT_LT(best, 2e-5) << k << " " << to_string(law.branch);
     }
   }

@@ -32,6 +32,9 @@ CharPoly3 contact_char_poly(const Linear1PParams& p, double k_F);
 /// The closed-loop poles: roots of the characteristic polynomial (companion-matrix eigenvalues).
 std::array<std::complex<double>, 3> roots(const CharPoly3& c);
 
+/// The eigenvalues of a square matrix (Eigen's EigenSolver, compiled once for every size here).
+std::vector<std::complex<double>> eigenvalues(const Eigen::MatrixXd& A);
+
 /// Which Routh-Hurwitz condition a k_F violates.
 enum class RouthViolation { kNone, kA0, kA2, kQuadratic };
 
