@@ -11,7 +11,10 @@ set(NTRFC_FIRMWARE_FLAGS
     -Wall -Wextra -Wconversion -Wshadow -Werror -fno-exceptions -fno-rtti
     CACHE INTERNAL "compile flags of firmware translation units")
 
-add_library(ntrfc_firmware_instances STATIC src/instantiate.cpp)
-ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/instantiate.cpp)
-target_link_libraries(ntrfc_firmware_instances PUBLIC ntrfc_firmware)
-target_compile_options(ntrfc_firmware_instances PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+# A compile check (nothing links it): in the plain and the cross builds; the sanitizer and fuzz
+# builds would only compile it again (about a minute of CPU each).
+if(NOT NTRFC_SANITIZE AND NOT NTRFC_FUZZ)
+  add_library(ntrfc_firmware_instances STATIC src/instantiate.cpp)
+  target_link_libraries(ntrfc_firmware_instances PUBLIC ntrfc_firmware)
+  target_compile_options(ntrfc_firmware_instances PRIVATE ${NTRFC_FIRMWARE_FLAGS})
+endif()
