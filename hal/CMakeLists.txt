@@ -34,6 +34,26 @@ if(NOT NTRFC_BARE_METAL)
   target_compile_options(ntrfc_config PRIVATE -Wall -Wextra -Wshadow)
 endif()
 
+# Arms from their URDF (Debian's liburdfdom and its tinyxml, found through pkg-config): the board
+# config's and the scenarios' model = "urdf", and urdf2hpp's generated headers. Host code of the
+# build machine (not bare metal, not the cross builds: no urdfdom for their targets here).
+set(NTRFC_URDF OFF)
+if(NOT NTRFC_BARE_METAL AND NOT CMAKE_CROSSCOMPILING)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET GLOBAL urdfdom tinyxml console_bridge)
+  add_library(ntrfc_urdf STATIC src/config/urdf_arm.cpp)
+  add_library(ntrfc::urdf ALIAS ntrfc_urdf)
+  target_include_directories(ntrfc_urdf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(ntrfc_urdf PUBLIC ntrfc::firmware PRIVATE PkgConfig::URDFDOM)
+  target_compile_options(ntrfc_urdf PRIVATE -Wall -Wextra -Wshadow)
+  set(NTRFC_URDF ON)
+endif()
+set(NTRFC_URDF ${NTRFC_URDF} PARENT_SCOPE)
+if(NTRFC_URDF)
+  target_link_libraries(ntrfc_config PRIVATE ntrfc::urdf)
+  target_compile_definitions(ntrfc_config PRIVATE NTRFC_HAVE_URDF=1)
+endif()
+
 # The composition every CAN board runs (CanBoard: the amplifiers, the sensor and the master link on
 # their buses, the controller and the one runtime), platform-independent: the Linux board runs it on
 # SocketCAN, host-sim's laboratories in-process on the virtual bus.

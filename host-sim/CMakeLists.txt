@@ -40,7 +40,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   target_include_directories(ntrfc_sim6 PUBLIC include)
   ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/src/run_6dof.cpp)
   target_include_directories(ntrfc_sim6 SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
-  target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ${MUJOCO_LIBRARY})
+  target_link_libraries(ntrfc_sim6 PUBLIC ntrfc_sim ntrfc::urdf ${MUJOCO_LIBRARY})
   target_compile_options(ntrfc_sim6 PRIVATE -Wall -Wextra -Wshadow)
 
   # The 6-dof laboratory behind CAN (Station6) and ntrfc-board's BoardArm against it (CanLab6).

@@ -26,7 +26,8 @@ ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_controller_6dof.cpp
   firmware/test_limits.cpp
   firmware/test_fma_law.cpp
-  firmware/test_arms.cpp)
+  firmware/test_arms.cpp
+  firmware/test_null_space.cpp)
 target_include_directories(test_firmware PRIVATE ${PROJECT_SOURCE_DIR}/board/cortex-m/vectors)
 ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fixed_6dof.cpp
                    ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fma_law.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/test_stability_1p.cpp)
@@ -38,6 +39,12 @@ ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
            hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
 target_include_directories(test_hal PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
+# Arms from their URDF (liburdfdom): the built-in arms' files, urdf2hpp's header, the refusals.
+if(TARGET ntrfc_urdf)
+  ntrfc_test(test_urdf LIBS ntrfc::urdf SOURCES hal/test_urdf_arm.cpp)
+  target_include_directories(test_urdf PRIVATE ${PROJECT_SOURCE_DIR}/board/robots)
+endif()
+
 # The 6-dof kinematics against Orocos KDL (tests only; KDL never reaches the firmware). Debian
 # ships KDL for the build machine only: not in cross builds; not under the sanitizers either (the
 # same kinematics run there through the controller suites; this one is a slow build for them).
@@ -46,6 +53,9 @@ if(NTRFC_HOST_TOOLS AND NOT NTRFC_SANITIZE)
   ntrfc_test(test_kinematics_kdl LIBS ntrfc::firmware SOURCES firmware/test_kinematics_kdl.cpp)
   target_include_directories(test_kinematics_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
   target_link_libraries(test_kinematics_kdl PRIVATE ${orocos_kdl_LIBRARIES})
+  # Each URDF of board/robots through urdfdom straight into KDL's chain, against the loaded chain.
+  target_sources(test_kinematics_kdl PRIVATE firmware/test_urdf_kdl.cpp)
+  target_link_libraries(test_kinematics_kdl PRIVATE ntrfc::urdf PkgConfig::URDFDOM)
 endif()
 
 # The simulation's own suites: on the desktop. A cross build (the aarch64 Linux board) runs the

@@ -45,6 +45,10 @@ target_compile_definitions(ntrfc-cm-bench PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_
 ntrfc_cm_image(ntrfc-cm-bench-q20 ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench-q20 PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench-q20 PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=1)
+# The 7-joint step in float (the Panda, null space on): its own image (issue 14).
+ntrfc_cm_image(ntrfc-cm-bench-7dof ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
+target_include_directories(ntrfc-cm-bench-7dof PRIVATE vectors)
+target_compile_definitions(ntrfc-cm-bench-7dof PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_7DOF=1)
 ntrfc_cm_image(ntrfc-cm-bench-q20-6dof ${NTRFC_CM_FLASH_KIB} src/bench.cpp)
 target_include_directories(ntrfc-cm-bench-q20-6dof PRIVATE vectors)
 target_compile_definitions(ntrfc-cm-bench-q20-6dof PRIVATE NTRFC_CM_CPU_NAME="${NTRFC_CM_CPU}" NTRFC_CM_BENCH_FIXED=2)
@@ -71,8 +75,9 @@ set_tests_properties(cm_eigen_assert_routed PROPERTIES
 add_test(NAME cm_bench COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench>)
 add_test(NAME cm_bench_q20 COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-q20>)
 add_test(NAME cm_bench_q20_6dof COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-q20-6dof>)
+add_test(NAME cm_bench_7dof COMMAND ${qemu_run} --icount 7 ${m} $<TARGET_FILE:ntrfc-cm-bench-7dof>)
 # No heap: no image links malloc, free, sbrk or operator new ...
-foreach(img ntrfc-cm-selftest ntrfc-cm-bench ntrfc-cm-bench-q20 ntrfc-cm-bench-q20-6dof)
+foreach(img ntrfc-cm-selftest ntrfc-cm-bench ntrfc-cm-bench-q20 ntrfc-cm-bench-q20-6dof ntrfc-cm-bench-7dof)
   add_test(NAME cm_no_heap_${img} COMMAND ${check_no_heap} ${CMAKE_NM} $<TARGET_FILE:${img}>)
 endforeach()
 # ... and the check and the trap catch an image that does.
@@ -82,4 +87,4 @@ set_tests_properties(cm_no_heap_check_catches_malloc PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cm_heap_trap COMMAND ${qemu_run} --expect-exit 4 ${m} $<TARGET_FILE:ntrfc-cm-heap-probe>)
 set_tests_properties(cm_heap_trap PROPERTIES PASS_REGULAR_EXPRESSION "FAIL: heap: malloc called.*as expected")
 set_tests_properties(cm_selftest_1p cm_selftest_1p_q20 cm_selftest_6dof cm_hardfault_reports cm_eigen_assert_routed cm_bench
-                     cm_bench_q20 cm_bench_q20_6dof cm_heap_trap PROPERTIES TIMEOUT 120)
+                     cm_bench_q20 cm_bench_q20_6dof cm_bench_7dof cm_heap_trap PROPERTIES TIMEOUT 120)

@@ -43,16 +43,20 @@ Transform<double> tool_in_flange(const Scenario6& s) {
                               Vec3<double>(s.tool_rpy_rad[0], s.tool_rpy_rad[1], s.tool_rpy_rad[2]));
 }
 
-// The holder's L: from the sensor along the flange's X to the foot, across to the peg's base.
+// The tool in the sensor's frame {S} (the holder hangs on the sensor; the built-in arms' sensors
+// sit on the flange, an arm from URDF puts its sensor_link where the file does).
+Transform<double> tool_in_sensor(const Scenario6& s) { return s.arm_description().T_F_S.inverse() * tool_in_flange(s); }
+
+// The holder's L: from the sensor along the sensor's X to the foot, across to the peg's base.
 // Its mass is a point-like body at the middle of the L.
 Vec3<double> holder_com_S(const Scenario6& s) {
-  const Transform<double> T = tool_in_flange(s);
+  const Transform<double> T = tool_in_sensor(s);
   const Vec3<double> base = T.p - T.R.col(0) * s.peg_length_m;
   return 0.5 * Vec3<double>(base.x(), 0, 0) + 0.25 * base;
 }
 
 Vec3<double> peg_com_S(const Scenario6& s) {
-  const Transform<double> T = tool_in_flange(s);
+  const Transform<double> T = tool_in_sensor(s);
   return T.p - T.R.col(0) * (0.5 * s.peg_length_m);
 }
 
@@ -109,6 +113,15 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   const ArmDescription& arm = s.arm_description();
   for (std::size_t i = 0; i < arms().size(); ++i)
     if (&arms()[i] == &arm) c.model = static_cast<int>(i);
+  if (s.arm == "urdf") {  // the arm the scenario loaded, as the board config would have it
+    c.model = static_cast<int>(arms().size());
+    c.urdf = s.urdf;
+    c.base_link = s.base_link;
+    c.tip_link = s.tip_link;
+    c.sensor_link = s.sensor_link;
+    c.control_link = s.control_link;
+    c.urdf_arm = s.urdf_arm;
+  }
   c.control_rate_hz = s.control_rate_hz;
   c.duration_s = s.duration_s;
   c.buses.push_back({"lab", "lab", 1e6, 0});
@@ -194,22 +207,25 @@ std::string lab_mjcf(const Scenario6& s) {
       << "' damping='" << num(s.joint_damping_Nms[static_cast<size_t>(i)]) << "' frictionloss='"
       << num(s.joint_friction_Nm[static_cast<size_t>(i)]) << "'/>\n";
     const Vec3<double> next = i < 5 ? chain.joints[static_cast<size_t>(i + 1)].origin.p : chain.T_last_F.p;
+    // The links as capsules between the joints with the arm's masses (an arm from URDF: at least
+    // 10 g, MuJoCo needs mass on a moving body; URDF's own inertia tensors are not used).
+    const double radius = s.link_radius_m[static_cast<size_t>(i)];
+    const double mass = std::max(arm.link_mass_kg[static_cast<size_t>(i)], 0.01);
     if (next.norm() > 1e-6) {
-      x << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(next) << "' size='" << arm.link_radius_m[static_cast<size_t>(i)]
-        << "' mass='" << arm.link_mass_kg[static_cast<size_t>(i)] << "' rgba='0.8 0.45 0.1 1'/>\n";
+      x << ind << "  <geom type='capsule' fromto='0 0 0 " << v3(next) << "' size='" << radius << "' mass='" << mass
+        << "' rgba='0.8 0.45 0.1 1'/>\n";
     } else {
-      x << ind << "  <geom type='sphere' size='" << arm.link_radius_m[static_cast<size_t>(i)] << "' mass='"
-        << arm.link_mass_kg[static_cast<size_t>(i)] << "' rgba='0.8 0.45 0.1 1'/>\n";
+      x << ind << "  <geom type='sphere' size='" << radius << "' mass='" << mass << "' rgba='0.8 0.45 0.1 1'/>\n";
     }
     ++open;
   }
   // The sensor: the holder's body, rigidly on the flange; MuJoCo's force/torque sensors measure
   // the holder's interaction with link 6 at its origin site.
   const std::string ind(16, ' ');
-  const Transform<double> T_F_T = tool_in_flange(s);
-  const Vec3<double> base = T_F_T.p - T_F_T.R.col(0) * s.peg_length_m;
+  const Transform<double> T_S_T = tool_in_sensor(s), T_last_S = chain.T_last_F * arm.T_F_S;
+  const Vec3<double> base = T_S_T.p - T_S_T.R.col(0) * s.peg_length_m;
   const Vec3<double> foot(base.x(), 0, 0);
-  x << ind << "<body name='holder' pos='" << v3(chain.T_last_F.p) << "' quat='" << quat(chain.T_last_F.R) << "'>\n"
+  x << ind << "<body name='holder' pos='" << v3(T_last_S.p) << "' quat='" << quat(T_last_S.R) << "'>\n"
     << ind << "  <site name='ft' size='0.01'/>\n"
     << ind << "  <inertial pos='" << v3(holder_com_S(s)) << "' mass='" << num(s.holder_mass_kg)
     << "' diaginertia='1e-4 1e-4 1e-4'/>\n"
@@ -217,7 +233,7 @@ std::string lab_mjcf(const Scenario6& s) {
     << ind << "  <geom type='capsule' fromto='" << v3(foot) << ' ' << v3(base) << "' size='0.012' mass='0' rgba='0.3 0.3 0.3 1'/>\n";
   // The peg on its spring: a slide joint along the peg's X (the tool frame's X), at rest with
   // its tip centre on the tool point.
-  x << ind << "  <body name='peg' pos='" << v3(T_F_T.p) << "' quat='" << quat(T_F_T.R) << "'>\n"
+  x << ind << "  <body name='peg' pos='" << v3(T_S_T.p) << "' quat='" << quat(T_S_T.R) << "'>\n"
     << ind << "    <joint name='spring' type='slide' axis='1 0 0' limited='true' range='" << num(-s.spring_travel_m)
     << ' ' << num(s.spring_travel_m) << "' stiffness='" << num(s.spring_N_per_m) << "' damping='"
     << num(s.spring_damping_Ns_per_m) << "'/>\n"

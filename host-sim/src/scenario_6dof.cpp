@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 
+#include "ntrfc/config/board_config.hpp"
 #include "ntrfc/config/schema.hpp"
+#include "ntrfc/config/urdf_arm.hpp"
 
 namespace ntrfc::sim {
 namespace {
@@ -26,6 +29,7 @@ const std::vector<std::string>& six_dof_arms() {
     std::vector<std::string> v;
     for (const ArmDescription& a : arms())
       if (a.dof == 6) v.push_back(a.name);
+    v.push_back("urdf");
     return v;
   }();
   return names;
@@ -47,11 +51,31 @@ config::Schema<Scenario6> make_schema() {
                   if (w[i] == x.arm) return static_cast<int>(i);
                 return -1;
               },
-              "the arm (firmware/include/ntrfc/arms.hpp); the fields below default to its own values");
+              "the arm (firmware/include/ntrfc/arms.hpp), or \"urdf\" (arm.urdf); the fields below default to its own values");
+  s.text("arm", "urdf", &S::urdf, "model = \"urdf\": the arm's URDF file, relative to this file (docs/robots.md)");
+  s.text("arm", "base_link", &S::base_link, "model = \"urdf\": the chain's base link");
+  s.text("arm", "tip_link", &S::tip_link, "model = \"urdf\": the chain's tip link, the flange");
+  s.text("arm", "sensor_link", &S::sensor_link, "model = \"urdf\": the F/T sensor's link, fixed to the tip (\"\": the tip)");
+  s.text("arm", "control_link", &S::control_link, "model = \"urdf\": the tool's link, fixed to the tip (\"\": [tool])");
+  s.then([](S& x) -> std::string {
+    if (x.arm != "urdf") return "";
+    if (x.urdf.empty()) return "arm.urdf: missing (arm.model = \"urdf\" names the arm's URDF file)";
+    if (x.tip_link.empty()) return "arm.tip_link: missing (arm.model = \"urdf\": the chain's last link, the flange)";
+    const config::UrdfArmLoad r =
+        config::load_urdf_arm({config::relative_to(x.source, x.urdf), x.base_link, x.tip_link, x.sensor_link, x.control_link});
+    if (!r.ok) return "arm.urdf: " + r.error;
+    if (r.value.arm.dof != 6)
+      return "arm.urdf: " + config::relative_to(x.source, x.urdf) + ": the chain '" + x.base_link + "' -> '" + x.tip_link +
+             "' has " + std::to_string(r.value.arm.dof) + " moving joints; the 6-dof laboratory runs 6";
+    x.urdf_arm = std::make_shared<const ArmDescription>(r.value.arm);
+    return "";
+  });
   s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg).default_note = "the arm's";
   s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint").default_note = "the arm's";
   s.array("arm", "joint_damping_Nms", &S::joint_damping_Nms, "N m s", nonneg, "viscous friction B G^2 per joint").default_note = "the arm's";
   s.array("arm", "joint_friction_Nm", &S::joint_friction_Nm, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)").default_note = "the arm's";
+  s.array("arm", "link_radius_m", &S::link_radius_m, "m", pos, "the links' capsules in the laboratory (their masses are the arm's)")
+      .default_note = "the arm's; 0.04 from URDF";
   s.array("tool", "xyz_m", &S::tool_xyz_m, "m", any, "tool point (peg tip centre) in the flange frame").default_note = "the arm's";
   s.array("tool", "rpy_deg", &S::tool_rpy_rad, "deg", any, "tool orientation in the flange frame; its X is the peg's axis", kDeg).default_note = "the arm's";
   s.number("tool", "holder_mass_kg", &S::holder_mass_kg, "kg", pos, "the L-shaped holder");
@@ -160,6 +184,17 @@ std::string validate_scenario_6dof(const Scenario6& s) {
     }
   }
   const ArmDescription& arm = s.arm_description();
+  // An arm from URDF: what the file cannot say, the scenario must.
+  for (const auto& [v, key, what] : {std::tuple<const Arr6*, const char*, const char*>{&s.start_q_rad, "arm.start_q_deg", "a start pose"},
+                                     {&s.armature_kgm2, "arm.armature_kgm2", "the rotors' reflected inertia"},
+                                     {&s.torque_limit_Nm, "servo.torque_limit_Nm", "effort limits"},
+                                     {&s.velocity_limit_rad_s, "servo.velocity_limit_deg_s", "velocity limits"}})
+    for (double x : *v)
+      if (std::isnan(x)) return std::string(key) + ": missing (the arm's URDF does not give " + what + ")";
+  if (s.servo_mode == ServoMode::kTorque)
+    for (const auto& [v, key] : {std::pair<const Arr6*, const char*>{&s.kP_Nm_per_rad, "servo.kP_Nm_per_rad"}, {&s.kD_Nms_per_rad, "servo.kD_Nms_per_rad"}})
+      for (double x : *v)
+        if (std::isnan(x)) return std::string(key) + ": missing (torque mode; the arm's URDF does not give the gains)";
   for (int i = 0; i < 6; ++i) {
     const double q = s.start_q_rad[static_cast<size_t>(i)];
     const JointModel<double>& j = arm.chain.joints[static_cast<size_t>(i)];
@@ -181,6 +216,7 @@ std::string validate_scenario_6dof(const Scenario6& s) {
 }
 
 const ArmDescription& Scenario6::arm_description() const {
+  if (arm == "urdf" && urdf_arm) return *urdf_arm;
   const ArmDescription* a = find_arm(arm.c_str());
   return a && a->dof == 6 ? *a : *find_arm("merlin_mr6500");
 }
@@ -195,9 +231,17 @@ void Scenario6::fill_from_arm() {
   fill6(armature_kgm2, a.armature_kgm2);
   fill6(joint_damping_Nms, a.damping_Nms);
   fill6(joint_friction_Nm, a.friction_Nm);
+  fill6(link_radius_m, a.link_radius_m);
+  for (double& r : link_radius_m)
+    if (std::isnan(r)) r = 0.04;  // URDF's links have no radius here: a placeholder capsule
   fill6(torque_limit_Nm, a.torque_limit_Nm);
   fill6(kP_Nm_per_rad, a.kP_Nm_per_rad);
   fill6(kD_Nms_per_rad, a.kD_Nms_per_rad);
+  if (servo_mode == ServoMode::kCsp) {  // the drives close their own loops: the firmware's PD is unused
+    for (Arr6* v : {&kP_Nm_per_rad, &kD_Nms_per_rad})
+      for (double& x : *v)
+        if (std::isnan(x)) x = 0;  // an arm from URDF gives no gains
+  }
   for (std::size_t i = 0; i < 6; ++i)
     if (std::isnan(velocity_limit_rad_s[i])) velocity_limit_rad_s[i] = a.chain.joints[i].max_rate;
   // The tool: the arm's, where the file names neither coordinate.

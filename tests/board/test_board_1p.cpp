@@ -157,7 +157,7 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
     std::string override_, expect;
   };
   const Case cases[] = {
-      {"board.model=\"puma\"", "board.model: must be \"1p\", \"merlin_mr6500\" or \"puma560\" (got \"puma\")"},
+      {"board.model=\"puma\"", "board.model: must be \"1p\", \"merlin_mr6500\", \"puma560\" or \"urdf\" (got \"puma\")"},
       {"board.control_rate=0", "board.control_rate: must be in [10, 10000]"},
       {"board.control_rate=300", "board.control_rate: must give a whole number of milliseconds"},
       {"ntrfc.k_F=0.01", "ntrfc.k_F: must be in [-1000, 0]"},
@@ -183,7 +183,7 @@ TEST(BoardConfig, BadFieldsGetOneLineNamingFileFieldAndReason) {
       {"master.reflect=1", "master.reflect: must be true or false"},
       {"board.colour=\"red\"", "board.colour: unknown field"},
       // A quoted newline stays on the error's one line (found by tests/fuzz/fuzz_board_config).
-      {"board.model=\"p\\nq\"", "board.model: must be \"1p\", \"merlin_mr6500\" or \"puma560\" (got \"p\\x0Aq\""},
+      {"board.model=\"p\\nq\"", "board.model: must be \"1p\", \"merlin_mr6500\", \"puma560\" or \"urdf\" (got \"p\\x0Aq\""},
   };
   for (const auto& c : cases) {
     const auto r = config::load_board_config(kConfig, {c.override_});

@@ -15,10 +15,12 @@
 #include "ntrfc/robots.hpp"
 #include "ntrfc/serial_chain.hpp"
 #include "arm_fixture.hpp"
+#include "kdl_compare.hpp"
 
 namespace {
 
 using namespace ntrfc;
+using ntrfc::test::frame_error;
 using M6 = ChainModel<double, 6>;
 
 KDL::Frame to_kdl(const Transform<double>& T) {
@@ -52,15 +54,6 @@ Joints<double, N> random_q(const ChainModel<double, N>& m, std::mt19937& rng) {
     q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
   }
   return q;
-}
-
-double frame_error(const KDL::Frame& a, const Transform<double>& b) {
-  double e = 0;
-  for (int r = 0; r < 3; ++r) {
-    e = std::max(e, std::fabs(a.p(r) - b.p(r)));
-    for (int c = 0; c < 3; ++c) e = std::max(e, std::fabs(a.M(r, c) - b.R(r, c)));
-  }
-  return e;
 }
 
 // A tool offset from the flange, as the peg holder of the paper's Sec. 4.

@@ -239,7 +239,17 @@ TEST(Sim6Scenario, BadInputsGetOneLine) {
       {{"ft.tare=1"}, "ft.tare: must be true or false"},
       {{"run.seed=-4"}, "run.seed: must be in [0, 2147483647] (got -4)"},
       {{"tool.colour=3"}, "tool.colour: unknown field"},
-      {{"arm.model=\"ur5\""}, "arm.model: must be \"merlin_mr6500\" or \"puma560\" (got \"ur5\")"},
+      {{"arm.model=\"ur5\""}, "arm.model: must be \"merlin_mr6500\", \"puma560\" or \"urdf\" (got \"ur5\")"},
+      {{"arm.model=\"urdf\""}, "arm.urdf: missing (arm.model = \"urdf\" names the arm's URDF file)"},
+      {{"arm.model=\"urdf\"", "arm.urdf=\"nope.urdf\"", "arm.tip_link=\"link_6\""},
+       "arm.urdf: " NTRFC_SOURCE_DIR "/host-sim/scenarios/nope.urdf: cannot read the file"},
+      {{"arm.model=\"urdf\"", "arm.urdf=\"../../board/robots/puma560.urdf\"", "arm.tip_link=\"link_7\""},
+       "arm.urdf: " NTRFC_SOURCE_DIR "/host-sim/scenarios/../../board/robots/puma560.urdf: tip_link 'link_7': no such link"},
+      {{"arm.model=\"urdf\"", "arm.urdf=\"../../board/robots/puma560.urdf\"", "arm.tip_link=\"link_6\""},
+       "arm.start_q_deg: missing (the arm's URDF does not give a start pose)"},
+      {{"arm.model=\"urdf\"", "arm.urdf=\"../../board/robots/puma560.urdf\"", "arm.tip_link=\"link_6\"",
+        "arm.start_q_deg=[0, 45, -180, 0, 45, 0]"},
+       "arm.armature_kgm2: missing (the arm's URDF does not give the rotors' reflected inertia)"},
       {{"arm.model=\"puma560\"", "arm.start_q_deg=[0, 45, 60, 0, 45, 0]"}, "arm.start_q_deg: joint 3 at 60 deg is outside its range [-225, 45] (puma560)"},
       {{"servo.bandwidth_hz=200"}, "servo.bandwidth_hz: too high for run.physics_step"},
   };
@@ -256,8 +266,77 @@ TEST(Sim6Scenario, BadInputsGetOneLine) {
 
 // Every scenario shipped in host-sim/scenarios loads.
 TEST(Sim6Scenario, ShippedScenariosLoad) {
-  for (const char* n : {"6dof_corner.toml", "6dof_z.toml", "6dof_phantom.toml", "6dof_peg_hole.toml", "6dof_singularity.toml"}) {
+  for (const char* n : {"6dof_corner.toml", "6dof_z.toml", "6dof_phantom.toml", "6dof_peg_hole.toml", "6dof_singularity.toml",
+                        "6dof_corner_urdf.toml"}) {
     const Scenario6Load l = load_scenario_6dof(scenario_path(n), {});
     EXPECT_TRUE(l.ok) << n << ": " << l.error;
+  }
+}
+
+// An arm from its URDF (issue 14): the Merlin's file loads as the built-in Merlin bit for bit, so
+// the corner run from 6dof_corner_urdf.toml (which gives the start pose, rotor inertia and link
+// capsules URDF does not) is the built-in corner's run to the last bit.
+TEST(Sim6Urdf, CornerFromTheUrdfIsTheBuiltInCorner) {
+#ifdef NTRFC_SANITIZE
+  GTEST_SKIP() << "figures, not memory: the plain build runs it (test_urdf runs the loader under the sanitizers)";
+#endif
+  // The built-in start pose is written in radians to 12 digits: the same pose for both, to the bit.
+  const std::vector<std::string> same = {"run.duration=6", "arm.start_q_deg=[0, 10, -10, 0, 30, 0]"};
+  const Scenario6 u = load("6dof_corner_urdf.toml", same);
+  ASSERT_EQ(u.arm, "urdf");
+  ASSERT_TRUE(u.urdf_arm);
+  // The same MuJoCo model but for its name (its first line).
+  const std::string from_urdf = lab_mjcf(u), builtin = lab_mjcf(load("6dof_corner.toml", same));
+  EXPECT_EQ(from_urdf.substr(from_urdf.find('\n')), builtin.substr(builtin.find('\n')));
+  const Summary6 a = run_6dof(u), b = run_6dof(load("6dof_corner.toml", same));
+  ASSERT_TRUE(a.ok) << a.error << a.supervisor_reason;
+  EXPECT_EQ(a.F_ss_N, b.F_ss_N);
+  EXPECT_EQ(a.x_final_m, b.x_final_m);
+  EXPECT_EQ(a.max_force_N, b.max_force_N);
+  EXPECT_GT(a.max_contact_N, 10.0) << "the corner was never touched";
+  std::printf("corner from URDF: F_ss {%.3f, %.3f, %.3f} N (built-in {%.3f, %.3f, %.3f})\n", a.F_ss_N[0], a.F_ss_N[1],
+              a.F_ss_N[2], b.F_ss_N[0], b.F_ss_N[1], b.F_ss_N[2]);
+}
+
+// The laboratory's model is generated from the loaded chain; MuJoCo 2.2.2 imports URDF itself.
+// At 20 poses of each shipped arm, the generated model's link frames are MuJoCo's own import's.
+TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
+  for (const char* file : {"merlin_mr6500.urdf", "puma560.urdf"}) {
+    const std::string urdf = std::string(NTRFC_SOURCE_DIR) + "/board/robots/" + file;
+    Scenario6 s = load("6dof_corner_urdf.toml", {"environment.kind=\"none\"", std::string("arm.urdf=\"../../board/robots/") + file + "\""});
+    ASSERT_TRUE(s.urdf_arm) << file;
+    char err[1000] = "";
+    mjModel* own = mj_loadXML(urdf.c_str(), nullptr, err, sizeof err);
+    ASSERT_NE(own, nullptr) << file << ": " << err;
+    mjData* od = mj_makeData(own);
+    std::srand(11);
+    double worst = 0;
+    for (int trial = 0; trial < 20; ++trial) {
+      for (int i = 0; i < 6; ++i) {
+        const JointModel<double>& j = s.urdf_arm->chain.joints[static_cast<size_t>(i)];
+        const double u = std::rand() / static_cast<double>(RAND_MAX);
+        s.start_q_rad[static_cast<size_t>(i)] = j.lower + u * (j.upper - j.lower);
+      }
+      ArmPlant6 lab;
+      ASSERT_EQ(lab.load(s), "");
+      mj_forward(lab.model(), lab.data());
+      for (int i = 0; i < 6; ++i) {
+        const int jid = mj_name2id(own, mjOBJ_JOINT, ("joint_" + std::to_string(i + 1)).c_str());
+        ASSERT_GE(jid, 0) << file;
+        od->qpos[own->jnt_qposadr[jid]] = s.start_q_rad[static_cast<size_t>(i)];
+      }
+      mj_kinematics(own, od);
+      for (int i = 1; i <= 6; ++i) {
+        const int ob = mj_name2id(own, mjOBJ_BODY, ("link_" + std::to_string(i)).c_str());
+        const int lb = mj_name2id(lab.model(), mjOBJ_BODY, ("link" + std::to_string(i)).c_str());
+        ASSERT_GE(ob, 0) << file;
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(od->xpos[3 * ob + k] - lab.data()->xpos[3 * lb + k]));
+        for (int k = 0; k < 9; ++k) worst = std::max(worst, std::fabs(od->xmat[9 * ob + k] - lab.data()->xmat[9 * lb + k]));
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << file;
+    std::printf("%s: the generated lab's link frames vs MuJoCo's URDF import, 20 poses: worst %.2e\n", file, worst);
+    mj_deleteData(od);
+    mj_deleteModel(own);
   }
 }

@@ -214,3 +214,55 @@ TEST(Sim6OverCan, CornerOnThePuma560) {
   std::printf("PUMA 560 through CAN: F_ss {%.3f, %.3f, %.3f} N, v/K_F {%.3f, %.3f, %.3f} N\n", can.F_ss_N[0], can.F_ss_N[1],
               can.F_ss_N[2], can.F_theory_N[0], can.F_theory_N[1], can.F_theory_N[2]);
 }
+
+// An arm from its URDF on the board (issue 14): merlin_urdf.toml names the Merlin's file and gives
+// the drives' gear ratios; it loads as merlin_3bus.toml does, and the corner through CAN (ntrfc-board's
+// BoardArm, the same buses) is merlin_3bus.toml's run to the last bit. Without the gear ratios, or
+// with a URDF the board cannot read, it is refused in one line naming the file and the element.
+TEST(BoardUrdf, TheMerlinFromItsUrdfRunsTheCornerAsTheBuiltInArm) {
+  const config::BoardConfig u = layout("merlin_urdf.toml"), b = layout("merlin_3bus.toml");
+  EXPECT_STREQ(u.model_name(), "urdf");
+  ASSERT_EQ(u.joint_count(), 6);
+  for (std::size_t j = 0; j < 6; ++j) {
+    EXPECT_EQ(u.joints[j].counts_per_unit(), b.joints[j].counts_per_unit()) << j;
+    EXPECT_EQ(u.joints[j].min, b.joints[j].min) << j;
+    EXPECT_EQ(u.joints[j].max, b.joints[j].max) << j;
+    EXPECT_EQ(u.joints[j].max_rate, b.joints[j].max_rate) << j;
+  }
+  EXPECT_EQ(u.tool_xyz_m, b.tool_xyz_m);
+  EXPECT_EQ(u.tool_rpy_rad, b.tool_rpy_rad);
+#ifndef NTRFC_SANITIZE  // figures, not memory: the plain build runs them
+  const std::vector<std::string> same = {"run.duration=6", "arm.start_q_deg=[0, 10, -10, 0, 30, 0]"};  // to the bit
+  const Summary6 a = run_6dof_can(scenario("6dof_corner_urdf.toml", same), u);
+  const Summary6 c = run_6dof_can(scenario("6dof_corner.toml", same), b);
+  ASSERT_EQ(a.error, "");
+  EXPECT_TRUE(a.ok) << a.supervisor_reason;
+  EXPECT_EQ(a.F_ss_N, c.F_ss_N);
+  EXPECT_EQ(a.max_force_N, c.max_force_N);
+  std::printf("corner through CAN from URDF: F_ss {%.3f, %.3f, %.3f} N (built-in {%.3f, %.3f, %.3f})\n", a.F_ss_N[0], a.F_ss_N[1],
+              a.F_ss_N[2], c.F_ss_N[0], c.F_ss_N[1], c.F_ss_N[2]);
+#endif
+}
+
+TEST(BoardUrdf, RefusalsNameTheFileAndTheElement) {
+  struct Case {
+    const char* file;
+    std::vector<std::string> overrides;
+    std::string expect;
+  } cases[] = {
+      // merlin_3bus.toml's joints take their gear ratios from the built-in arm; a URDF has none.
+      {"merlin_3bus.toml", {"board.model=\"urdf\"", "board.urdf=\"../../robots/merlin_mr6500.urdf\"", "board.tip_link=\"link_6\""},
+       "joint[0].gear_ratio: missing (the arm gives none)"},
+      {"merlin_urdf.toml", {"board.urdf=\"\""}, "board.urdf: missing (board.model = \"urdf\" names the arm's URDF file)"},
+      {"merlin_urdf.toml", {"board.tip_link=\"link_9\""},
+       "board.urdf: " + layout_path("../../robots/merlin_mr6500.urdf") + ": tip_link 'link_9': no such link"},
+      {"merlin_urdf.toml", {"board.sensor_link=\"link_5\""}, "sensor_link 'link_5': not below tip_link 'link_6'"},
+      {"merlin_urdf.toml", {"board.base_link=\"link_1\""}, "the chain 'link_1' -> 'link_6' has 5 moving joints; ntrfc drives 6 or 7"},
+  };
+  for (const Case& c : cases) {
+    const auto l = config::load_board_config(layout_path(c.file), c.overrides);
+    EXPECT_FALSE(l.ok) << c.expect;
+    EXPECT_NE(l.error.find(c.expect), std::string::npos) << "got: " << l.error;
+    EXPECT_EQ(l.error.find('\n'), std::string::npos) << l.error;
+  }
+}

@@ -13,19 +13,23 @@ inline KDL::Frame kdl(const ntrfc::Transform<double>& T) {
                     KDL::Vector(T.p(0), T.p(1), T.p(2)));
 }
 
-/// The same chain and tool for KDL.
-inline KDL::Chain kdl_chain() {
-  const auto c = merlin_config<double>();
+/// The same chain and tool for KDL, from a setting's config (merlin_config, panda_config).
+template <class Config>
+KDL::Chain kdl_chain_of(const Config& c, int joints) {
   KDL::Chain chain;
   chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kdl(c.chain.joints[0].origin)));
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < joints; ++i) {
     const auto& j = c.chain.joints[static_cast<size_t>(i)];
-    const auto tip = i + 1 < 6 ? c.chain.joints[static_cast<size_t>(i + 1)].origin : c.chain.T_last_F * c.T_F_T;
+    const auto tip = i + 1 < joints ? c.chain.joints[static_cast<size_t>(i + 1)].origin : c.chain.T_last_F * c.T_F_T;
     chain.addSegment(KDL::Segment(
         KDL::Joint("j", KDL::Vector::Zero(), KDL::Vector(j.axis(0), j.axis(1), j.axis(2)), KDL::Joint::RotAxis),
         kdl(tip)));
   }
   return chain;
 }
+
+inline KDL::Chain kdl_chain() { return kdl_chain_of(merlin_config<double>(), 6); }
+/// The 7-dof setting's (the Panda).
+inline KDL::Chain kdl_chain7() { return kdl_chain_of(panda_config<double>(), 7); }
 
 }  // namespace bench

@@ -21,6 +21,8 @@
 // design (Q11.20) runs in two images, as the two boards would flash them: ntrfc-cm-bench-q20
 // (NTRFC_CM_BENCH_FIXED=1) the 1P board (its step and its board tick), ntrfc-cm-bench-q20-6dof
 // (NTRFC_CM_BENCH_FIXED=2) the arm's step (the geometry and solve in float).
+// ntrfc-cm-bench-7dof (NTRFC_CM_BENCH_7DOF) runs the 7-joint step in float (the Panda, the null
+// space's joint-limit avoidance on; its own image: beside the others it would pass the M3's flash).
 // Output: a line "RESULT <cpu> <scalar> <key> <value>" per figure ("-" for the image's own
 // figures); tools/bench/cortex-m reads them.
 #include <cstdint>
@@ -318,6 +320,43 @@ bool bench_fixed(const Meter& m) {
 }
 #endif
 
+#ifdef NTRFC_CM_BENCH_7DOF
+// The 7-joint step (issue 14): the Panda with joint 1 inside the null-space push's zone, and next
+// to a shoulder-and-wrist singularity.
+struct SevenDof {
+  using Kin = SerialChainKinematics<float, 7>;
+  using Controller = NtrfcController<float, Kin>;
+  Controller ctl{Kin(bench::panda_config<float>())};
+  Controller::Inputs in;
+  Controller::Outputs out;
+  bool setup(bool singular) {
+    const Joints<float, 7> q = bench::pose7<float>(singular);
+    in = bench::inputs<float>(q);
+    in.thetadot_A.setConstant(0.01f);
+    return ctl.configure(bench::params<float>(ctl.kinematics())) == ConfigStatus::kOk && ctl.reset(q);
+  }
+};
+SevenDof g_7dof;
+__attribute__((noinline)) void step_7dof() { g_7dof.ctl.step(g_7dof.in, g_7dof.out); }
+
+bool bench_7dof(const Meter& m) {
+  g_scalar = "float";
+  Line().s(kCpu).s(", float core, 7 joints: instructions per call (mean of ").i(kCalls).s(" warm calls)").end();
+  if (!g_7dof.setup(false)) return false;
+  const PathResult nominal = measure(m, step_7dof);
+  report("7dof-nominal", "7-dof step, nominal, null-space push on", nominal);
+  const bool pushing = g_7dof.ctl.kinematics().null_rate().cwiseAbs().maxCoeff() > 0.0f;
+  const bool nominal_ok = g_7dof.out.status == StepStatus::kRunning;
+  if (!g_7dof.setup(true)) return false;
+  const PathResult singular = measure(m, step_7dof);
+  report("7dof-singular", "7-dof step, singular neighbourhood", singular);
+  const bool damped = g_7dof.ctl.kinematics().rate_telemetry().lambda > 0.0f;
+  Line().s("  singular / nominal ").fixed(singular.mean * 100 / nominal.mean, 2).s("x; null-space push in the nominal path: ")
+      .s(pushing ? "yes" : "NO").s("; damping engaged in the singular path: ").s(damped ? "yes" : "NO").end();
+  return nominal_ok && pushing && damped && g_7dof.out.status == StepStatus::kRunning;
+}
+#endif
+
 }  // namespace
 
 int main() {
@@ -330,8 +369,10 @@ int main() {
   Line().s(kCpu).s(": SysTick counts per 1,000 instructions ").i(m.per_1000).s("; a 256-NOP block measures ")
       .fixed(check, 2).s(" instructions").s(calibrated ? "" : "  CALIBRATION FAILED").end();
   if (!calibrated) return cm::kCheckFailed;
-#ifdef NTRFC_CM_BENCH_FIXED
+#if defined(NTRFC_CM_BENCH_FIXED)
   const bool ok = bench_fixed(m);
+#elif defined(NTRFC_CM_BENCH_7DOF)
+  const bool ok = bench_7dof(m);
 #else
   const bool ok = bench_scalar<float>(m, "float");
 #endif

@@ -15,13 +15,24 @@
 // switching between them is not a discontinuity. Then the whole vector is scaled down, if
 // needed, so that no joint exceeds its rate limit: the Cartesian direction is kept.
 //
+// Redundant arms (N > 6) take a secondary joint rate z (joint-limit avoidance, see
+// joint_limit_rate below) projected into the null space of the damped pseudoinverse:
+//   thetadot += g (z - J^T (J J^T + lambda^2 I)^-1 J z)    (one more solve through the same LLT)
+// exactly the null space of J where lambda = 0, damped near singularities like the task itself
+// (continuous in J), and nothing where z = 0. g = min(1, f / gate) gates it with the task's own
+// speed f (its fastest joint as a fraction of that joint's rate limit): an arm the operator does
+// not move does not move itself (no self-motion, so no drift of the tool at rest), and once the
+// task moves faster than `gate` the push is whole. g is continuous in f.
+//
 // Fixed work per call: one factorisation, `kInverseIterations` solve pairs, one power-iteration
-// step for sigma_max (telemetry), and in the singular neighbourhood one 6x6 Cholesky more. The
+// step for sigma_max (telemetry), and in the singular neighbourhood (N > 6: always) one 6x6
+// Cholesky more; J J^T is formed once a call. The
 // first call after reset() iterates `kInitialIterations` times, to converge from a cold start.
 #pragma once
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 
@@ -66,13 +77,15 @@ class ResolvedRate {
     v_min_.setConstant(Scalar(1) / scalar_sqrt(Scalar(N)));
     v_max_ = v_min_;
     u_min_.setConstant(Scalar(1) / scalar_sqrt(Scalar(6)));
+    u_max_ = u_min_;
     warm_ = false;
   }
 
   /// thetadot for the twist xdot (same frame and reference point as J). `max_rate` per joint
-  /// (> 0). Returns false only if the result is not finite.
+  /// (> 0). `null_rate` (N > 6 only; nullptr: none) is projected into J's null space and added.
+  /// Returns false only if the result is not finite.
   bool solve(const Jacobian<Scalar, N>& J, const V6& xdot, const Joints<Scalar, N>& max_rate,
-             Joints<Scalar, N>& thetadot) {
+             Joints<Scalar, N>& thetadot, const Joints<Scalar, N>* null_rate = nullptr, Scalar gate = Scalar(0)) {
     const bool lu_ok = estimate_singular_values(J);
 
     const Scalar eps = p_.sigma_threshold;
@@ -88,10 +101,23 @@ class ResolvedRate {
         thetadot = lu_.solve(xdot);
         return finish(max_rate, thetadot);
       }
+      const Mat6 G = J * J.transpose();
+      const Eigen::LLT<Mat6> llt(G + lambda2 * Mat6::Identity());
+      thetadot = J.transpose() * llt.solve(xdot);
+    } else {
+      // G = J J^T as estimate_singular_values() formed it this call.
+      const Eigen::LLT<Mat6> llt(G_ + lambda2 * Mat6::Identity());
+      thetadot = J.transpose() * llt.solve(xdot);
+      if (null_rate) {
+        Scalar f = Scalar(0);  // the task's speed: its fastest joint, as a fraction of its limit
+        for (int i = 0; i < N; ++i) {
+          const Scalar r = (thetadot(i) < Scalar(0) ? -thetadot(i) : thetadot(i)) / max_rate(i);
+          if (r > f) f = r;
+        }
+        const Scalar g = gate > Scalar(0) ? (f >= gate ? Scalar(1) : f / gate) : Scalar(1);
+        if (g > Scalar(0)) thetadot += g * (*null_rate - J.transpose() * llt.solve(J * *null_rate));
+      }
     }
-    const Mat6 G = J * J.transpose();
-    const Eigen::LLT<Mat6> llt(G + lambda2 * Mat6::Identity());
-    thetadot = J.transpose() * llt.solve(xdot);
     return finish(max_rate, thetadot);
   }
 
@@ -124,8 +150,9 @@ class ResolvedRate {
       smin = finite ? (J * v_min_).norm() : Scalar(0);  // ||J v|| >= sigma_min
     } else {
       // Inverse iteration on G = J J^T through its Cholesky factor; a floor keeps it positive
-      // definite at an exact singularity.
-      const Mat6 G = J * J.transpose();
+      // definite at an exact singularity. G is kept for the solve.
+      G_ = J * J.transpose();
+      const Mat6& G = G_;
       const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
       const Eigen::LLT<Mat6> llt(G + mu * Mat6::Identity());
       V6 v = u_min_;
@@ -139,15 +166,28 @@ class ResolvedRate {
       const Scalar l = v.dot(G * v);  // Rayleigh quotient >= lambda_min(G)
       smin = scalar_sqrt(l > Scalar(0) ? l : Scalar(0));
     }
-    // Power iteration on J^T J for sigma_max (telemetry: the condition number).
-    for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
-      const VN w = J.transpose() * (J * v_max_);
-      const Scalar wn = w.norm();
-      if (wn > Scalar(0) && is_finite(wn)) v_max_ = w / wn;
+    // Power iteration for sigma_max (telemetry: the condition number): on J^T J for N = 6, on
+    // the smaller G = J J^T (already formed) for N > 6.
+    Scalar smax = Scalar(0);
+    if constexpr (N == 6) {
+      for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
+        const VN w = J.transpose() * (J * v_max_);
+        const Scalar wn = w.norm();
+        if (wn > Scalar(0) && is_finite(wn)) v_max_ = w / wn;
+      }
+      smax = (J * v_max_).norm();
+    } else {
+      for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
+        const V6 w = G_ * u_max_;
+        const Scalar wn = w.norm();
+        if (wn > Scalar(0) && is_finite(wn)) u_max_ = w / wn;
+      }
+      const Scalar l = u_max_.dot(G_ * u_max_);  // Rayleigh quotient <= lambda_max(G)
+      smax = scalar_sqrt(l > Scalar(0) ? l : Scalar(0));
     }
     warm_ = true;
     tel_.sigma_min = smin;
-    tel_.sigma_max = (J * v_max_).norm();
+    tel_.sigma_max = smax;
     tel_.condition = smin > Scalar(0) ? tel_.sigma_max / smin : std::numeric_limits<Scalar>::max();
     return lu_ok;
   }
@@ -157,7 +197,44 @@ class ResolvedRate {
   FixedLu<Scalar, 6> lu_;
   VN v_min_ = VN::Zero(), v_max_ = VN::Zero();  ///< right singular vector estimates (N = 6)
   V6 u_min_ = V6::Constant(Scalar(1) / scalar_sqrt(Scalar(6)));  ///< left, for N > 6
+  V6 u_max_ = u_min_;
+  struct None {};
+  std::conditional_t<(N > 6), Mat6, None> G_{};  ///< N > 6: J J^T of this call
   bool warm_ = false;
 };
+
+/// Joint-limit avoidance for a redundant arm: what the null space should do.
+template <class Scalar>
+struct NullSpaceParams {
+  Scalar gain = Scalar(0);          ///< fraction of each joint's rate limit at full push; 0: off
+  Scalar zone_rad = Scalar(0.5);    ///< the push starts this far from a limit (rad or m)
+  Scalar margin_rad = Scalar(0.1);  ///< ... and is full this far from it
+  /// The push is gated by the task's speed: whole once the task's fastest joint moves faster
+  /// than this fraction of its rate limit, proportionally less below, nothing at rest.
+  Scalar gate_rate_fraction = Scalar(0.01);
+};
+
+/// z = -grad H(q), H = sum_i h_i(q_i): per joint, with d_lo = q - lower, d_hi = upper - q and the
+/// ramp s(d) = clamp((zone - d) / (zone - margin), 0, 1),
+///   z_i = gain * max_rate_i * (s(d_lo)^2 - s(d_hi)^2)
+/// (h_i' = -z_i: a cost that is flat in the middle of the range and rises as a cubic towards each
+/// limit). Continuous and once differentiable in q, bounded by gain * max_rate, and exactly 0 for
+/// every joint farther than `zone` from both of its limits: an arm at rest there does not move.
+template <class Scalar, int N>
+Joints<Scalar, N> joint_limit_rate(const Joints<Scalar, N>& q, const Joints<Scalar, N>& lower,
+                                   const Joints<Scalar, N>& upper, const Joints<Scalar, N>& max_rate,
+                                   const NullSpaceParams<Scalar>& p) {
+  const Scalar width = p.zone_rad - p.margin_rad;
+  auto ramp = [&](Scalar d) {
+    const Scalar r = (p.zone_rad - d) / width;
+    return r <= Scalar(0) ? Scalar(0) : r >= Scalar(1) ? Scalar(1) : r;
+  };
+  Joints<Scalar, N> z;
+  for (int i = 0; i < N; ++i) {
+    const Scalar lo = ramp(q(i) - lower(i)), hi = ramp(upper(i) - q(i));
+    z(i) = p.gain * max_rate(i) * (lo * lo - hi * hi);
+  }
+  return z;
+}
 
 }  // namespace ntrfc

@@ -34,6 +34,35 @@ ChainModel<Scalar, 6> puma560() {
   return m;
 }
 
+/// Franka Emika Panda (7 joints): its maker's modified-DH table and joint limits (Franka Control
+/// Interface documentation, "Robot and interface specifications"; docs/robots.md), the flange
+/// 0.107 m along joint 7's z. The same chain as board/robots/panda.urdf (UrdfArm.PandaFile...).
+template <class Scalar>
+ChainModel<Scalar, 7> panda() {
+  const Scalar pi2 = static_cast<Scalar>(1.57079632679489661923);
+  const std::array<DhRow<Scalar>, 7> mdh = {{
+      {Scalar(0), Scalar(0), Scalar(0.333), Scalar(0)},
+      {Scalar(0), -pi2, Scalar(0), Scalar(0)},
+      {Scalar(0), pi2, Scalar(0.316), Scalar(0)},
+      {Scalar(0.0825), pi2, Scalar(0), Scalar(0)},
+      {Scalar(-0.0825), -pi2, Scalar(0.384), Scalar(0)},
+      {Scalar(0), pi2, Scalar(0), Scalar(0)},
+      {Scalar(0.088), pi2, Scalar(0), Scalar(0)},
+  }};
+  ChainModel<Scalar, 7> m = from_modified_dh<Scalar, 7>(mdh);
+  m.T_last_F = {Mat3<Scalar>::Identity(), Vec3<Scalar>(Scalar(0), Scalar(0), Scalar(0.107))};
+  const double lim[7][3] = {{-2.8973, 2.8973, 2.1750}, {-1.7628, 1.7628, 2.1750}, {-2.8973, 2.8973, 2.1750},
+                            {-3.0718, -0.0698, 2.1750}, {-2.8973, 2.8973, 2.6100}, {-0.0175, 3.7525, 2.6100},
+                            {-2.8973, 2.8973, 2.6100}};
+  for (int i = 0; i < 7; ++i) {
+    JointModel<Scalar>& j = m.joints[static_cast<size_t>(i)];
+    j.lower = static_cast<Scalar>(lim[i][0]);
+    j.upper = static_cast<Scalar>(lim[i][1]);
+    j.max_rate = static_cast<Scalar>(lim[i][2]);
+  }
+  return m;
+}
+
 /// Merlin MR6500 as published in a public community robot description: joint origins and axes
 /// measured by that community, not factory data. J1 and J5 limits are from that description; the
 /// J2, J3, J4 and J6 limits are ours (docs/robots.md). Axes 4-6 meet in one point.

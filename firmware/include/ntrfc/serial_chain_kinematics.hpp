@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "ntrfc/resolved_rate.hpp"
 #include "ntrfc/rigid.hpp"
@@ -36,6 +37,9 @@ struct SerialChainConfig {
   Vec3<Scalar> payload_com_S = Vec3<Scalar>::Zero();     ///< its centre of mass in {S}, m
   bool inertial_compensation = false;
   ResolvedRateParams<Scalar> resolved_rate;
+  /// N > 6: joint-limit avoidance in the null space (resolved_rate.hpp, joint_limit_rate); off
+  /// with gain 0. Unused for N = 6 (no null space).
+  NullSpaceParams<Scalar> null_space;
 };
 
 template <class Scalar, int N>
@@ -48,7 +52,12 @@ class SerialChainKinematics {
   using Config = SerialChainConfig<Scalar, N>;
 
   explicit SerialChainKinematics(const Config& c = Config())
-      : c_(c), chain_(compile<Scalar, N>(c.chain)), rr_(c.resolved_rate), T_T_S_(c.T_F_T.inverse() * c.T_F_S) {}
+      : c_(c), chain_(compile<Scalar, N>(c.chain)), rr_(c.resolved_rate), T_T_S_(c.T_F_T.inverse() * c.T_F_S) {
+    if constexpr (N > 6) {
+      JointVec rate;
+      limits(ns_.lower, ns_.upper, rate);
+    }
+  }
 
   const Config& config() const { return c_; }
 
@@ -65,6 +74,7 @@ class SerialChainKinematics {
   void reset() { rr_.reset(); }
 
   void update(const JointVec& theta_A) {
+    if constexpr (N > 6) ns_.theta_A = theta_A;  // the null space's joint-limit push reads it
     Jacobian<Scalar, N> J_B;
     const Transform<Scalar> T_B_T = jacobian_base<Scalar, N>(chain_, theta_A, c_.T_F_T, J_B);
     const Transform<Scalar> T_B_S = T_B_T * T_T_S_;
@@ -96,7 +106,19 @@ class SerialChainKinematics {
   CartVec wrench_to_control_frame(const CartVec& F_S) const { return transform_wrench(T_M_S_, F_S); }
 
   bool joint_rates(const CartVec& xdot_M, const JointVec& thetadot_max, JointVec& thetadot) {
+    if constexpr (N > 6) {
+      if (c_.null_space.gain > Scalar(0)) {
+        ns_.rate = joint_limit_rate<Scalar, N>(ns_.theta_A, ns_.lower, ns_.upper, thetadot_max, c_.null_space);
+        return rr_.solve(J_M_, xdot_M, thetadot_max, thetadot, &ns_.rate, c_.null_space.gate_rate_fraction);
+      }
+    }
     return rr_.solve(J_M_, xdot_M, thetadot_max, thetadot);
+  }
+
+  /// N > 6: the joint-limit rate of the last joint_rates() before its projection (telemetry).
+  const JointVec& null_rate() const {
+    static_assert(N > 6, "a 6-joint arm has no null space");
+    return ns_.rate;
   }
 
   /// The measured twist of {M} in {M}: J_M thetadot_A (at the pose of the last update()).
@@ -117,6 +139,13 @@ class SerialChainKinematics {
   Transform<Scalar> T_B_M_, T_M_S_;
   Jacobian<Scalar, N> J_M_ = Jacobian<Scalar, N>::Zero();
   Vec3<Scalar> g_S_ = Vec3<Scalar>::Zero();
+  // N > 6: the null space's inputs (the last pose, the limits) and its last push; nothing for
+  // N = 6 (the 6-dof step keeps its layout and cost).
+  struct NullSpaceState {
+    JointVec theta_A = JointVec::Zero(), lower = JointVec::Zero(), upper = JointVec::Zero(), rate = JointVec::Zero();
+  };
+  struct None {};
+  std::conditional_t<(N > 6), NullSpaceState, None> ns_{};
 };
 
 }  // namespace ntrfc

@@ -5,6 +5,9 @@
 #include <cmath>
 
 #include "ntrfc/config/bus_load.hpp"
+#if NTRFC_HAVE_URDF
+#include "ntrfc/config/urdf_arm.hpp"
+#endif
 #include <cstdio>
 #include <limits>
 #include <set>
@@ -23,18 +26,48 @@ const std::vector<std::string>& board_models() {
   static const std::vector<std::string> m = [] {
     std::vector<std::string> v;
     for (const ArmDescription& a : arms()) v.push_back(a.name);
+    v.push_back("urdf");
     return v;
   }();
   return m;
 }
 
+namespace {
+bool is_urdf_model(int model) { return model == static_cast<int>(arms().size()); }
+}  // namespace
+
 const ArmDescription& BoardConfig::arm() const {
+  if (is_urdf_model(model) && urdf_arm) return *urdf_arm;
   return arms()[model >= 0 && static_cast<std::size_t>(model) < arms().size() ? static_cast<std::size_t>(model) : 0];
 }
 
 const char* BoardConfig::model_name() const {
   return model >= 0 && static_cast<std::size_t>(model) < board_models().size() ? board_models()[static_cast<std::size_t>(model)].c_str()
                                                                                  : "?";
+}
+
+std::string relative_to(const std::string& config_path, const std::string& file) {
+  if (file.empty() || file[0] == '/') return file;
+  const std::size_t slash = config_path.rfind('/');
+  return slash == std::string::npos ? file : config_path.substr(0, slash + 1) + file;
+}
+
+std::string load_board_urdf(BoardConfig& c) {
+  if (!is_urdf_model(c.model)) return "";
+  if (c.urdf.empty()) return "board.urdf: missing (board.model = \"urdf\" names the arm's URDF file)";
+  if (c.tip_link.empty()) return "board.tip_link: missing (board.model = \"urdf\": the chain's last link, the flange)";
+#if NTRFC_HAVE_URDF
+  const UrdfArmLoad r = load_urdf_arm({relative_to(c.source, c.urdf), c.base_link, c.tip_link, c.sensor_link, c.control_link});
+  if (!r.ok) return "board.urdf: " + r.error;
+  if (r.value.arm.dof != 6)
+    return "board.urdf: " + relative_to(c.source, c.urdf) + ": the chain '" + c.base_link + "' -> '" + c.tip_link + "' has " +
+           std::to_string(r.value.arm.dof) + " moving joints; the board drives 6-joint arms so far";
+  c.urdf_arm = std::make_shared<const ArmDescription>(r.value.arm);
+  return "";
+#else
+  return "board.urdf: this build has no URDF reader (liburdfdom is the build machine's): compile the chain in with "
+         "tools/ntrfc urdf2hpp, or run the host build";
+#endif
 }
 
 int BoardConfig::bus_index(const std::string& name) const {
@@ -231,7 +264,16 @@ Schema<BoardConfig> make_schema() {
   Schema<C> s("board config");
   auto axes = [](const C& c) { return c.cart_axes(); };
   auto joints = [](const C& c) { return c.joint_count(); };
-  s.choice("board", "model", &C::model, board_models(), "the arm the board runs, from the registry (firmware/include/ntrfc/arms.hpp)").required = true;
+  s.choice("board", "model", &C::model, board_models(),
+           "the arm the board runs: one of the registry (firmware/include/ntrfc/arms.hpp), or \"urdf\": from board.urdf")
+      .required = true;
+  s.text("board", "urdf", &C::urdf, "model = \"urdf\": the arm's URDF file, relative to this file (docs/robots.md)");
+  s.text("board", "base_link", &C::base_link, "model = \"urdf\": the chain's base link");
+  s.text("board", "tip_link", &C::tip_link, "model = \"urdf\": the chain's tip link, the flange");
+  s.text("board", "sensor_link", &C::sensor_link, "model = \"urdf\": the F/T sensor's link, fixed to the tip (\"\": the tip)");
+  s.text("board", "control_link", &C::control_link,
+         "model = \"urdf\": the control frame {M}'s link, fixed to the tip (\"\": the tool of [tool], else the tip)");
+  s.then([](C& c) { return load_board_urdf(c); });
   s.number("board", "control_rate", &C::control_rate_hz, "Hz", Range::closed(10, 10000),
            "control rate; a whole number of ms per period (the amplifiers' interpolation period)")
       .required = true;

@@ -165,12 +165,15 @@ class SchemaReader {
       } else if (const toml::table* sec = doc[f.section].as_table()) {
         n = sec->get(f.key);
       }
-      if (!n) {
-        if (f.required) return where(name) + ": " + name + ": missing";
-        continue;
+      if (!n && f.required) return where(name) + ": " + name + ": missing";
+      if (n) {
+        const std::string why = read_field(f, *n, t);
+        if (!why.empty()) return where(name) + ": " + name + ": " + why;
       }
-      const std::string why = read_field(f, *n, t);
-      if (!why.empty()) return where(name) + ": " + name + ": " + why;
+      if (f.then) {
+        const std::string why = f.then(t);
+        if (!why.empty()) return where(why.substr(0, why.find_first_of(" :"))) + ": " + why;
+      }
     }
     return "";
   }

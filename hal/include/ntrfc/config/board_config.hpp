@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,7 +61,12 @@ struct BoardConfig {
   std::string source;  ///< the file it came from, for messages
 
   // [board]
-  int model = 0;                  ///< index into arms() (firmware/include/ntrfc/arms.hpp): "1p", the paper's device
+  int model = 0;                  ///< index into arms() (firmware/include/ntrfc/arms.hpp): "1p", the paper's device; arms().size(): "urdf"
+  // board.model = "urdf": the arm from its URDF (config/urdf_arm.hpp), the names ros2_controllers'
+  // admittance controller takes
+  std::string urdf;               ///< the file, relative to this config's folder
+  std::string base_link = "base_link", tip_link, sensor_link, control_link;
+  std::shared_ptr<const ArmDescription> urdf_arm;  ///< loaded while the file is read
   double control_rate_hz = 1000;
   double duration_s = 0;          ///< 0: run until SIGINT/SIGTERM
   int rt_priority = 80;           ///< SCHED_FIFO priority (1..99)
@@ -156,8 +162,15 @@ struct BoardConfig {
   int ticks(double ms) const;
 };
 
-/// The names board.model takes: every arm of the registry.
+/// The names board.model takes: every arm of the registry, then "urdf".
 const std::vector<std::string>& board_models();
+
+/// A file named in a config, relative to the config's folder (an absolute name as it is).
+std::string relative_to(const std::string& config_path, const std::string& file);
+
+/// model = "urdf": the arm loaded from the file the config names into `urdf_arm`; "" or
+/// "board.urdf: reason" (the URDF's own line: its file and element).
+std::string load_board_urdf(BoardConfig& c);
 
 struct BoardConfigLoad {
   bool ok = false;

@@ -50,6 +50,9 @@ struct FieldDef {
   bool broadcast = false;  ///< kNumbers: a single number fills every element
   int max_count = 8;       ///< kList
   std::vector<std::string> choices;  ///< kChoice: the words, in the order of their index
+  /// Run right after this field is read (or left at its default), before the fields declared after
+  /// it: "section.field: reason" or "". What later fields' shapes depend on (an arm from a file).
+  std::function<std::string(void*)> then;
   std::function<int(const void*)> count_of;
   // Access to the target. Numbers: the n elements (a vector is resized first).
   std::function<double*(void*, int n)> numbers;
@@ -210,6 +213,10 @@ class Schema : public SchemaCore {
   /// (e.g. an arm's own values where the file gives none).
   void complete(std::function<void(T&)> c) {
     complete_ = [c](void* t) { c(*static_cast<T*>(t)); };
+  }
+  /// Runs `fn` right after the field declared last (see FieldDef::then).
+  void then(std::function<std::string(T&)> fn) {
+    fields_.back().then = [fn](void* t) { return fn(*static_cast<T*>(t)); };
   }
   /// The cross-field check: "section.field: reason" or "".
   void validate(std::function<std::string(const T&)> v) {

@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,11 +55,16 @@ struct Scenario6 {
   std::uint64_t seed = 1;
 
   // [arm] an arm of the registry (arms.hpp) with the estimates of docs/sim-6dof.md; NaN: the arm's
-  std::string arm = "merlin_mr6500";
+  std::string arm = "merlin_mr6500";   ///< a 6-dof arm of the registry, or "urdf"
+  // arm = "urdf": the arm from its URDF (hal/include/ntrfc/config/urdf_arm.hpp)
+  std::string urdf;                    ///< relative to the scenario's folder
+  std::string base_link = "base_link", tip_link, sensor_link, control_link;
+  std::shared_ptr<const ArmDescription> urdf_arm;  ///< loaded while the file is read
   Arr6 start_q_rad = nan6();           ///< file: start_q_deg
   Arr6 armature_kgm2 = nan6();         ///< reflected rotor inertia J_m G^2
   Arr6 joint_damping_Nms = nan6();     ///< viscous friction B G^2
   Arr6 joint_friction_Nm = nan6();     ///< Coulomb friction, MuJoCo frictionloss
+  Arr6 link_radius_m = nan6();         ///< the links' capsules (their masses are the arm's); an arm from URDF: 0.04 m
 
   // [tool] the L-shaped holder on the sensor, and the peg on its spring; NaN: the arm's tool
   Arr3 tool_xyz_m = nan3();            ///< tool point (peg tip centre) in the flange frame
@@ -146,7 +152,7 @@ struct Scenario6 {
   int overruns_in_row = 3;
 
   double dt_s() const { return 1.0 / control_rate_hz; }
-  /// The arm (always one of the registry's 6-dof arms once loaded).
+  /// The arm: one of the registry's 6-dof arms, or the one loaded from arm.urdf.
   const ArmDescription& arm_description() const;
   /// The arm's own values in every field the file left at NaN.
   void fill_from_arm();
