@@ -220,4 +220,77 @@ TEST(NullSpace, NoMotionAtRestAndTheZoneLeftWhileMoving) {
   }
 }
 
+
+// The paper's corner (section 4's rates and K_F) on the Panda, the null space on, with perfect
+// servos and a corner of springs at the tool point (a kinematic plant, not the MuJoCo laboratory:
+// the 7-joint laboratory is not built yet): three planes 8, 10 and 8 mm beyond the start along the
+// commanded directions, 20 kN/m each; the sensor reads the springs' force on the arm at the tool
+// point, expressed in {S}. Each contacted axis settles on s xdot_C / K_F.
+TEST(NullSpace, PaperCornerOnThePandaAgainstSprings) {
+  constexpr double kInPerLbfS = 0.0254 / 4.4482216152605;  // in/(lbf s) -> m/(N s)
+  Kin::Config c = panda_config(1.0);
+  c.T_F_S = from_xyz_rpy<double>(Vec3<double>(0, 0, 0.02), Vec3<double>(0, 0, 0.3));  // sensor off the tool point
+  Kin kin(c);
+  Ctl ctl(kin);
+  Ctl::Params p;
+  p.law.K_F.setConstant(-0.0083 * kInPerLbfS);
+  p.law.K_F.tail<3>().setConstant(-0.05);
+  kin.limits(p.theta_min, p.theta_max, p.thetadot_max);
+  ASSERT_EQ(ctl.configure(p), ConfigStatus::kOk);
+  // Joint 1 starts inside its push's zone (0.3 rad from its stop): the null space works during the
+  // approach and the contact.
+  Q7 q = (Q7() << 2.6, -0.785398, 0, -2.356194, 0, 1.570796, 0.785398).finished();
+  ASSERT_TRUE(ctl.reset(q));
+  const Vec3<double> v_C(0.1 * 0.0254, -0.2 * 0.0254, -0.15 * 0.0254);  // m/s
+  const double start_s[3] = {0.5, 1.0, 1.5}, gap_m[3] = {0.008, 0.010, 0.008}, k_N_per_m = 2e4;
+  const Vec3<double> p0 = (forward_kinematics<double, 7>(c.chain, q) * c.T_F_T).p;
+  Vec3<double> wall;
+  for (int a = 0; a < 3; ++a) wall(a) = p0(a) + (v_C(a) > 0 ? gap_m[a] : -gap_m[a]);
+  Vec3<double> f_sum = Vec3<double>::Zero(), f_min = Vec3<double>::Constant(1e9), f_max = Vec3<double>::Constant(-1e9);
+  double min_distance = 1e9;
+  int n = 0;
+  Ctl::Outputs out;
+  for (int k = 0; k < 16000; ++k) {
+    const double t = k * 1e-3;
+    Ctl::Inputs in;
+    in.theta_A = q;
+    in.master_ok = in.ft_ok = in.joints_ok = true;
+    for (int a = 0; a < 3; ++a) in.xdot_C(a) = t >= start_s[a] ? v_C(a) * std::min(1.0, (t - start_s[a]) / 0.3) : 0.0;
+    // The springs' force on the arm at the tool point, in the base (= {M}: mrf kBase) ...
+    const Transform<double> T_B_F = forward_kinematics<double, 7>(c.chain, q);
+    const Vec3<double> tip = (T_B_F * c.T_F_T).p;
+    Wrench<double> F_M = Wrench<double>::Zero();
+    for (int a = 0; a < 3; ++a) {
+      const double pen = v_C(a) > 0 ? tip(a) - wall(a) : wall(a) - tip(a);
+      if (pen > 0) F_M(a) = (v_C(a) > 0 ? -1.0 : 1.0) * k_N_per_m * pen;
+    }
+    // ... as the sensor measures it: in {S}, about its origin.
+    const Transform<double> T_B_S = T_B_F * c.T_F_S, T_B_M{Mat3<double>::Identity(), tip};
+    in.F_S = transform_wrench(T_B_S.inverse() * T_B_M, F_M);
+    ctl.step(in, out);
+    ASSERT_EQ(out.status, StepStatus::kRunning) << "at " << t << " s";
+    q = out.theta_C;
+    for (int i = 0; i < 7; ++i) min_distance = std::min({min_distance, q(i) - p.theta_min(i), p.theta_max(i) - q(i)});
+    if (t >= 12) {  // the last 4 s
+      const Vec3<double> f = out.F_M.head<3>();
+      f_sum += f;
+      f_min = f_min.cwiseMin(f);
+      f_max = f_max.cwiseMax(f);
+      ++n;
+    }
+  }
+  const Vec3<double> f_ss = f_sum / n;
+  for (int a = 0; a < 3; ++a) {
+    const double theory = v_C(a) / p.law.K_F(a);
+    std::printf("Panda corner, axis %c: F_ss %.3f N (%.2f lbf), v/K_F %.3f N, error %.3f%%, peak-to-peak %.3f N\n", "XYZ"[a],
+                f_ss(a), f_ss(a) / 4.4482216152605, theory, 100 * (f_ss(a) - theory) / theory, f_max(a) - f_min(a));
+    EXPECT_NEAR(f_ss(a), theory, 0.03 * std::fabs(theory)) << "axis " << a;
+  }
+  const double q1_from_stop = p.theta_max(0) - q(0);
+  std::printf("Panda corner: closest any joint came to a limit %.3f rad; joint 1 ends %.3f rad from its stop (started 0.297)\n",
+              min_distance, q1_from_stop);
+  EXPECT_GE(min_distance, 0.1);
+  EXPECT_GT(q1_from_stop, 0.297);  // the null space moved it away while the tool did its work
+}
+
 }  // namespace
