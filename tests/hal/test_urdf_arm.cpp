@@ -184,8 +184,8 @@ std::string write(const std::string& name, const std::string& text) {
   return path;
 }
 
-// A chain of `n` revolute joints l0 -> l1 -> ... -> ln; `joint` is the text of joint 1's body
-// after its parent and child (origin, axis, limit), the rest plain.
+// A chain of `n` revolute joints l0 -> l1 -> ... -> ln and a fixed sensor link "ft" on ln; joint
+// j2 takes the type, the extra elements (axis, mimic) and the limit given, the others are plain.
 std::string chain_urdf(int n, const std::string& joint2_extra = "", const std::string& joint2_type = "revolute",
                        const std::string& joint2_limit = "<limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/>") {
   std::string s = "<?xml version=\"1.0\"?>\n<robot name=\"t\">\n";
