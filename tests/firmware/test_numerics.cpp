@@ -1,6 +1,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <gtest/gtest.h>
 
@@ -71,3 +72,29 @@ TEST(FixedLu, PivotsRatherThanDividingByZero) {
 }
 
 }  // namespace
+
+// The fixed Cholesky (lu.hpp) of the redundant arms' J J^T against Eigen's LLT on random
+// symmetric positive definite matrices, and its refusal of one that is not.
+TEST(Numerics, FixedCholeskyMatchesEigensLlt) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int n = 0; n < 200; ++n) {
+    Eigen::Matrix<double, 6, 7> J;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 7; ++j) J(i, j) = u(rng);
+    const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
+    Eigen::Matrix<double, 6, 1> b;
+    for (int i = 0; i < 6; ++i) b(i) = u(rng);
+    ntrfc::FixedCholesky<double, 6> c;
+    ASSERT_TRUE(c.factor(A));
+    const Eigen::Matrix<double, 6, 1> x = c.solve(b), ref = Eigen::LLT<Eigen::MatrixXd>(Eigen::MatrixXd(A)).solve(Eigen::VectorXd(b));
+    worst = std::max(worst, (x - ref).norm() / ref.norm());
+    EXPECT_LT((A * x - b).norm(), 1e-9 * b.norm() * A.norm() * 1e3);
+  }
+  EXPECT_LT(worst, 1e-9);
+  Eigen::Matrix<double, 6, 6> indefinite = Eigen::Matrix<double, 6, 6>::Identity();
+  indefinite(3, 3) = -1;
+  ntrfc::FixedCholesky<double, 6> c;
+  EXPECT_FALSE(c.factor(indefinite));
+}

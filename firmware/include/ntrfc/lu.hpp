@@ -1,9 +1,12 @@
 // Gaussian elimination with partial pivoting on a fixed-size square matrix: factor once, then
 // solve A x = b and A^T x = b. Work is fixed by N (no data-dependent iteration); a zero pivot
-// makes factor() return false.
+// makes factor() return false. And a fixed-size Cholesky factorisation of a symmetric positive
+// definite matrix (FixedCholesky), for the redundant arms' J J^T: Eigen's LLT computes an L1
+// norm besides, about as much work again as the factor itself on a 6x6.
 #pragma once
 
 #include <array>
+#include <cmath>
 
 #include <Eigen/Core>
 
@@ -87,6 +90,69 @@ class FixedLu {
   static Scalar abs(Scalar a) { return a < Scalar(0) ? -a : a; }
   Mat lu_ = Mat::Zero();
   std::array<int, N> perm_{};
+  bool ok_ = false;
+};
+
+/// A = L L^T for a symmetric positive definite A (its lower triangle is read); then A x = b.
+/// Fixed work; a pivot that is not positive (or not finite) makes factor() return false.
+template <class Scalar, int N>
+class FixedCholesky {
+ public:
+  using Mat = Eigen::Matrix<Scalar, N, N>;
+  using V = Eigen::Matrix<Scalar, N, 1>;
+
+  bool factor(const Mat& A) {
+    using std::sqrt;
+    ok_ = true;
+#pragma GCC unroll 8
+    for (int j = 0; j < N; ++j) {
+      Scalar d = A(j, j);
+#pragma GCC unroll 8
+      for (int k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
+      if (!(d > Scalar(0))) {
+        ok_ = false;
+        d = Scalar(1);  // keep going with fixed work; the result is not used
+      }
+      const Scalar ljj = sqrt(d), inv = Scalar(1) / ljj;
+      l_(j, j) = ljj;
+      inv_diag_(j) = inv;
+#pragma GCC unroll 8
+      for (int i = j + 1; i < N; ++i) {
+        Scalar a = A(i, j);
+#pragma GCC unroll 8
+        for (int k = 0; k < j; ++k) a -= l_(i, k) * l_(j, k);
+        l_(i, j) = a * inv;
+      }
+    }
+    return ok_;
+  }
+
+  bool ok() const { return ok_; }
+
+  /// x = A^-1 b: L y = b, then L^T x = y.
+  V solve(const V& b) const {
+    V y;
+#pragma GCC unroll 8
+    for (int i = 0; i < N; ++i) {
+      Scalar a = b(i);
+#pragma GCC unroll 8
+      for (int k = 0; k < i; ++k) a -= l_(i, k) * y(k);
+      y(i) = a * inv_diag_(i);
+    }
+    V x;
+#pragma GCC unroll 8
+    for (int i = N - 1; i >= 0; --i) {
+      Scalar a = y(i);
+#pragma GCC unroll 8
+      for (int k = i + 1; k < N; ++k) a -= l_(k, i) * x(k);
+      x(i) = a * inv_diag_(i);
+    }
+    return x;
+  }
+
+ private:
+  Mat l_ = Mat::Zero();
+  V inv_diag_ = V::Ones();
   bool ok_ = false;
 };
 

@@ -83,7 +83,7 @@ class ResolvedRate {
 
   /// thetadot for the twist xdot (same frame and reference point as J). `max_rate` per joint
   /// (> 0). `null_rate` (N > 6 only; nullptr: none) is projected into J's null space and added.
-  /// Returns false only if the result is not finite.
+  /// Returns false only if the result is not finite (N > 6: or J J^T + lambda^2 I is not positive definite).
   bool solve(const Jacobian<Scalar, N>& J, const V6& xdot, const Joints<Scalar, N>& max_rate,
              Joints<Scalar, N>& thetadot, const Joints<Scalar, N>* null_rate = nullptr, Scalar gate = Scalar(0)) {
     const bool lu_ok = estimate_singular_values(J);
@@ -105,8 +105,10 @@ class ResolvedRate {
       const Eigen::LLT<Mat6> llt(G + lambda2 * Mat6::Identity());
       thetadot = J.transpose() * llt.solve(xdot);
     } else {
-      // G = J J^T as estimate_singular_values() formed it this call.
-      const Eigen::LLT<Mat6> llt(G_ + lambda2 * Mat6::Identity());
+      // G = J J^T as estimate_singular_values() formed it this call (a fixed Cholesky: Eigen's
+      // LLT computes an L1 norm besides).
+      FixedCholesky<Scalar, 6> llt;
+      if (!llt.factor(G_ + lambda2 * Mat6::Identity())) return false;  // not positive definite: no rate
       thetadot = J.transpose() * llt.solve(xdot);
       if (null_rate) {
         Scalar f = Scalar(0);  // the task's speed: its fastest joint, as a fraction of its limit
@@ -154,7 +156,8 @@ class ResolvedRate {
       G_ = J * J.transpose();
       const Mat6& G = G_;
       const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
-      const Eigen::LLT<Mat6> llt(G + mu * Mat6::Identity());
+      FixedCholesky<Scalar, 6> llt;
+      llt.factor(G + mu * Mat6::Identity());
       V6 v = u_min_;
       for (int k = 0; k < iterations; ++k) {
         const V6 y = llt.solve(v);
