@@ -8,7 +8,6 @@
 
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/config/schema.hpp"
-#include "ntrfc/config/urdf_arm.hpp"
 
 namespace ntrfc::sim {
 namespace {
@@ -59,16 +58,8 @@ config::Schema<Scenario6> make_schema() {
   s.text("arm", "control_link", &S::control_link, "model = \"urdf\": the tool's link, fixed to the tip (\"\": [tool])");
   s.then([](S& x) -> std::string {
     if (x.arm != "urdf") return "";
-    if (x.urdf.empty()) return "arm.urdf: missing (arm.model = \"urdf\" names the arm's URDF file)";
-    if (x.tip_link.empty()) return "arm.tip_link: missing (arm.model = \"urdf\": the chain's last link, the flange)";
-    const config::UrdfArmLoad r =
-        config::load_urdf_arm({config::relative_to(x.source, x.urdf), x.base_link, x.tip_link, x.sensor_link, x.control_link});
-    if (!r.ok) return "arm.urdf: " + r.error;
-    if (r.value.arm.dof != 6)
-      return "arm.urdf: " + config::relative_to(x.source, x.urdf) + ": the chain '" + x.base_link + "' -> '" + x.tip_link +
-             "' has " + std::to_string(r.value.arm.dof) + " moving joints; the 6-dof laboratory runs 6";
-    x.urdf_arm = std::make_shared<const ArmDescription>(r.value.arm);
-    return "";
+    return config::load_urdf_model(x.source, "arm", x.urdf, x.base_link, x.tip_link, x.sensor_link, x.control_link, 6,
+                                   "the 6-dof laboratory runs 6", x.urdf_arm);
   });
   s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg).default_note = "the arm's";
   s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint").default_note = "the arm's";

@@ -150,13 +150,11 @@ TEST(UrdfArm, GeneratedHeaderIsCurrentAndEqualsTheLoadedChainBitForBit) {
   const ChainModel<double, 6> gen = urdf::merlin_mr6500_chain<double>();
   const ChainModel<double, 6> builtin = merlin_mr6500<double>();
   for (std::size_t i = 0; i < 6; ++i) {
-    for (const ChainModel<double, 6>* other : {&builtin}) {
-      const JointModel<double>& b = other->joints[i];
-      EXPECT_TRUE(same(gen.joints[i].origin, b.origin));
-      EXPECT_EQ(gen.joints[i].axis, b.axis);
-      EXPECT_EQ(gen.joints[i].lower, b.lower);
-      EXPECT_EQ(gen.joints[i].upper, b.upper);
-    }
+    const JointModel<double>& b = builtin.joints[i];
+    EXPECT_TRUE(same(gen.joints[i].origin, b.origin));
+    EXPECT_EQ(gen.joints[i].axis, b.axis);
+    EXPECT_EQ(gen.joints[i].lower, b.lower);
+    EXPECT_EQ(gen.joints[i].upper, b.upper);
     const JointModel<double>& l = r.value.arm.chain.joints[i];
     EXPECT_TRUE(same(gen.joints[i].origin, l.origin));
     EXPECT_EQ(gen.joints[i].axis, l.axis);

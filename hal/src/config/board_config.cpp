@@ -52,22 +52,33 @@ std::string relative_to(const std::string& config_path, const std::string& file)
   return slash == std::string::npos ? file : config_path.substr(0, slash + 1) + file;
 }
 
-std::string load_board_urdf(BoardConfig& c) {
-  if (!is_urdf_model(c.model)) return "";
-  if (c.urdf.empty()) return "board.urdf: missing (board.model = \"urdf\" names the arm's URDF file)";
-  if (c.tip_link.empty()) return "board.tip_link: missing (board.model = \"urdf\": the chain's last link, the flange)";
+std::string load_urdf_model(const std::string& config_path, const char* sec, const std::string& urdf,
+                            const std::string& base_link, const std::string& tip_link, const std::string& sensor_link,
+                            const std::string& control_link, int max_dof, const char* what_runs_it,
+                            std::shared_ptr<const ArmDescription>& out) {
+  const std::string s = sec;
+  if (urdf.empty()) return s + ".urdf: missing (" + s + ".model = \"urdf\" names the arm's URDF file)";
+  if (tip_link.empty()) return s + ".tip_link: missing (" + s + ".model = \"urdf\": the chain's last link, the flange)";
 #if NTRFC_HAVE_URDF
-  const UrdfArmLoad r = load_urdf_arm({relative_to(c.source, c.urdf), c.base_link, c.tip_link, c.sensor_link, c.control_link});
-  if (!r.ok) return "board.urdf: " + r.error;
-  if (r.value.arm.dof != 6)
-    return "board.urdf: " + relative_to(c.source, c.urdf) + ": the chain '" + c.base_link + "' -> '" + c.tip_link + "' has " +
-           std::to_string(r.value.arm.dof) + " moving joints; the board drives 6-joint arms so far";
-  c.urdf_arm = std::make_shared<const ArmDescription>(r.value.arm);
+  const std::string path = relative_to(config_path, urdf);
+  const UrdfArmLoad r = load_urdf_arm({path, base_link, tip_link, sensor_link, control_link});
+  if (!r.ok) return s + ".urdf: " + r.error;
+  if (r.value.arm.dof > max_dof)
+    return s + ".urdf: " + path + ": the chain '" + base_link + "' -> '" + tip_link + "' has " + std::to_string(r.value.arm.dof) +
+           " moving joints; " + what_runs_it;
+  out = std::make_shared<const ArmDescription>(r.value.arm);
   return "";
 #else
-  return "board.urdf: this build has no URDF reader (liburdfdom is the build machine's): compile the chain in with "
-         "tools/ntrfc urdf2hpp, or run the host build";
+  (void)config_path, (void)base_link, (void)sensor_link, (void)control_link, (void)max_dof, (void)what_runs_it, (void)out;
+  return s + ".urdf: this build has no URDF reader (liburdfdom is the build machine's): compile the chain in with "
+             "tools/ntrfc urdf2hpp, or run the host build";
 #endif
+}
+
+std::string load_board_urdf(BoardConfig& c) {
+  if (!is_urdf_model(c.model)) return "";
+  return load_urdf_model(c.source, "board", c.urdf, c.base_link, c.tip_link, c.sensor_link, c.control_link, 6,
+                         "the board drives 6-joint arms so far", c.urdf_arm);
 }
 
 int BoardConfig::bus_index(const std::string& name) const {

@@ -7,10 +7,7 @@
 namespace ntrfc::config {
 
 std::string eds_path(const BoardConfig& c, int j) {
-  const std::string& e = c.joints.at(static_cast<std::size_t>(j)).eds;
-  if (e.empty() || e[0] == '/') return e;
-  const std::size_t slash = c.source.rfind('/');
-  return slash == std::string::npos ? e : c.source.substr(0, slash + 1) + e;
+  return relative_to(c.source, c.joints.at(static_cast<std::size_t>(j)).eds);
 }
 
 std::string check_drive_eds(const BoardConfig& c) {

@@ -168,8 +168,15 @@ const std::vector<std::string>& board_models();
 /// A file named in a config, relative to the config's folder (an absolute name as it is).
 std::string relative_to(const std::string& config_path, const std::string& file);
 
-/// model = "urdf": the arm loaded from the file the config names into `urdf_arm`; "" or
-/// "board.urdf: reason" (the URDF's own line: its file and element).
+/// model = "urdf" in a config file (section `sec`: "board" or "arm"): the arm from the URDF the
+/// file names, relative to it, with `max_dof` moving joints at most; "" or "sec.field: reason"
+/// (a refused URDF: its own line, naming its file and element).
+std::string load_urdf_model(const std::string& config_path, const char* sec, const std::string& urdf,
+                            const std::string& base_link, const std::string& tip_link, const std::string& sensor_link,
+                            const std::string& control_link, int max_dof, const char* what_runs_it,
+                            std::shared_ptr<const ArmDescription>& out);
+
+/// board.model = "urdf": the arm into `urdf_arm` (load_urdf_model; the board drives 6 joints).
 std::string load_board_urdf(BoardConfig& c);
 
 struct BoardConfigLoad {
