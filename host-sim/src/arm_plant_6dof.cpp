@@ -125,8 +125,9 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   c.control_rate_hz = s.control_rate_hz;
   c.duration_s = s.duration_s;
   c.buses.push_back({"lab", "lab", 1e6, 0});
-  c.joints.resize(6);
-  for (std::size_t i = 0; i < 6; ++i) {
+  const std::size_t n = static_cast<std::size_t>(arm.dof);
+  c.joints.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     config::JointConfig& j = c.joints[i];
     j.name = "J" + std::to_string(i + 1);
     j.node = static_cast<std::uint8_t>(i + 1);
@@ -153,6 +154,9 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   c.fma_damping_cap = s.fma_damping_cap;
   c.sigma_threshold = s.sigma_threshold;
   c.lambda_max = s.lambda_max;
+  c.null_space_gain = s.null_space_gain;
+  c.null_space_zone_rad = s.null_space_zone_rad;
+  c.null_space_margin_rad = s.null_space_margin_rad;
   c.kP.assign(s.kP_Nm_per_rad.begin(), s.kP_Nm_per_rad.end());
   c.kD.assign(s.kD_Nms_per_rad.begin(), s.kD_Nms_per_rad.end());
   if (s.payload_compensation) {
@@ -178,16 +182,31 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   return c;
 }
 
-template <class S>
-SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s) {
-  return config::arm_kinematics<S, 6>(board_config_of(s));
+template <class S, int N>
+SerialChainConfig<S, N> lab_kinematics(const Scenario6& s) {
+  return config::arm_kinematics<S, N>(board_config_of(s));
 }
-template SerialChainConfig<double, 6> lab_kinematics<double>(const Scenario6&);
-template SerialChainConfig<float, 6> lab_kinematics<float>(const Scenario6&);
+template SerialChainConfig<double, 6> lab_kinematics<double, 6>(const Scenario6&);
+template SerialChainConfig<float, 6> lab_kinematics<float, 6>(const Scenario6&);
+template SerialChainConfig<double, 7> lab_kinematics<double, 7>(const Scenario6&);
+template SerialChainConfig<float, 7> lab_kinematics<float, 7>(const Scenario6&);
+
+namespace {
+template <int N>
+Transform<double> tool_pose_n(const Scenario6& s, const QArm& q) {
+  const SerialChainConfig<double, N> kin = lab_kinematics<double, N>(s);
+  return forward_kinematics<double, N>(kin.chain, Joints<double, N>(q.head(N))) * kin.T_F_T;
+}
+}  // namespace
+
+Transform<double> lab_tool_pose_B(const Scenario6& s, const QArm& q) {
+  return s.joint_count() == 7 ? tool_pose_n<7>(s, q) : tool_pose_n<6>(s, q);
+}
 
 std::string lab_mjcf(const Scenario6& s) {
   const ArmDescription& arm = s.arm_description();
-  const ChainModel<double, 6> chain = arm.chain_as<double, 6>();
+  const ChainModel<double, kMaxArmJoints>& chain = arm.chain;
+  const int n = arm.dof;
   std::ostringstream x;
   x.precision(12);
   x << "<mujoco model='ntrfc_lab_" << arm.name << "'>\n"
@@ -198,7 +217,7 @@ std::string lab_mjcf(const Scenario6& s) {
   // The arm: one body per joint, each placed by its joint's origin (the URDF-like form the
   // firmware uses) and turning about its axis. Its links never collide.
   int open = 0;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n; ++i) {
     const JointModel<double>& j = chain.joints[static_cast<size_t>(i)];
     const std::string ind(static_cast<size_t>(4 + 2 * i), ' ');
     x << ind << "<body name='link" << i + 1 << "' pos='" << v3(j.origin.p) << "' quat='" << quat(j.origin.R) << "'>\n";
@@ -206,7 +225,7 @@ std::string lab_mjcf(const Scenario6& s) {
       << num(j.lower) << ' ' << num(j.upper) << "' armature='" << num(s.armature_kgm2[static_cast<size_t>(i)])
       << "' damping='" << num(s.joint_damping_Nms[static_cast<size_t>(i)]) << "' frictionloss='"
       << num(s.joint_friction_Nm[static_cast<size_t>(i)]) << "'/>\n";
-    const Vec3<double> next = i < 5 ? chain.joints[static_cast<size_t>(i + 1)].origin.p : chain.T_last_F.p;
+    const Vec3<double> next = i < n - 1 ? chain.joints[static_cast<size_t>(i + 1)].origin.p : chain.T_last_F.p;
     // The links as capsules between the joints with the arm's masses (an arm from URDF: at least
     // 10 g, MuJoCo needs mass on a moving body; URDF's own inertia tensors are not used).
     const double radius = s.link_radius_m[static_cast<size_t>(i)];
@@ -220,8 +239,8 @@ std::string lab_mjcf(const Scenario6& s) {
     ++open;
   }
   // The sensor: the holder's body, rigidly on the flange; MuJoCo's force/torque sensors measure
-  // the holder's interaction with link 6 at its origin site.
-  const std::string ind(16, ' ');
+  // the holder's interaction with the last link at its origin site.
+  const std::string ind(static_cast<size_t>(4 + 2 * n), ' ');
   const Transform<double> T_S_T = tool_in_sensor(s), T_last_S = chain.T_last_F * arm.T_F_S;
   const Vec3<double> base = T_S_T.p - T_S_T.R.col(0) * s.peg_length_m;
   const Vec3<double> foot(base.x(), 0, 0);
@@ -248,10 +267,9 @@ std::string lab_mjcf(const Scenario6& s) {
 
   // The environment, in the tool frame at the start pose (from the firmware's kinematics), turned
   // and shifted for a misaligned hole.
-  const SerialChainConfig<double, 6> kin = lab_kinematics(s);
-  Q6 q0;
-  for (int i = 0; i < 6; ++i) q0(i) = s.start_q_rad[static_cast<size_t>(i)];
-  Transform<double> T_env = forward_kinematics<double, 6>(kin.chain, q0) * kin.T_F_T;
+  QArm q0(n);
+  for (int i = 0; i < n; ++i) q0(i) = s.start_q_rad[static_cast<size_t>(i)];
+  Transform<double> T_env = lab_tool_pose_B(s, q0);
   if (s.environment == Environment6::kHole) {
     const double r = 0.5 * s.peg_diameter_m;
     Transform<double> place;
@@ -265,7 +283,7 @@ std::string lab_mjcf(const Scenario6& s) {
     << "  </worldbody>\n"
     << "  <equality>\n";
   // A brake per joint (fault injection: a seized joint), off until set_brake().
-  for (int i = 1; i <= 6; ++i) x << "    <joint name='brake" << i << "' joint1='j" << i << "' active='false'/>\n";
+  for (int i = 1; i <= n; ++i) x << "    <joint name='brake" << i << "' joint1='j" << i << "' active='false'/>\n";
   x << "  </equality>\n"
     << "  <sensor>\n    <force name='ft_force' site='ft'/>\n    <torque name='ft_torque' site='ft'/>\n  </sensor>\n"
     << "</mujoco>\n";
@@ -293,8 +311,11 @@ std::string ArmPlant6::load(const Scenario6& s) {
   mj_deleteVFS(vfs.get());
   if (!m_) return config::one_line(std::string("MuJoCo: ") + err);
   d_ = mj_makeData(m_);
+  n_ = s.joint_count();
+  amps_ = CspAmps{};
+  for (QArm* v : {&amps_.kp, &amps_.kd, &amps_.ki, &amps_.integral, &amps_.target_prev, &amps_.target, &effort_}) v->setZero(n_);
 
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n_; ++i) {
     const int jid = mj_name2id(m_, mjOBJ_JOINT, ("j" + std::to_string(i + 1)).c_str());
     qadr_[static_cast<size_t>(i)] = m_->jnt_qposadr[jid];
     dadr_[static_cast<size_t>(i)] = m_->jnt_dofadr[jid];
@@ -319,7 +340,7 @@ std::string ArmPlant6::load(const Scenario6& s) {
   std::vector<mjtNum> M(static_cast<size_t>(m_->nv * m_->nv));
   mj_fullM(m_, M.data(), d_->qM);
   const double w = 2 * 3.14159265358979323846 * s.bandwidth_hz;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n_; ++i) {
     const int a = dadr_[static_cast<size_t>(i)];
     const double J = M[static_cast<size_t>(a * m_->nv + a)];
     amps_.kp(i) = J * w * w;
@@ -330,24 +351,23 @@ std::string ArmPlant6::load(const Scenario6& s) {
   }
   amps_.t_target_s = 0;
   if (s.servo_mode == ServoMode::kTorque) {
-    for (int i = 0; i < 6; ++i) effort_(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+    for (int i = 0; i < n_; ++i) effort_(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
   }
   // Held at rest: the sensor's first reading is the payload, not a free fall.
-  for (int i = 0; i < 6; ++i) d_->qfrc_applied[dadr_[static_cast<size_t>(i)]] = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+  for (int i = 0; i < n_; ++i) d_->qfrc_applied[dadr_[static_cast<size_t>(i)]] = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
   mj_forward(m_, d_);
-  Q6 qs = q();
-  T_B_T0_ = forward_kinematics<double, 6>(s.arm_description().chain_as<double, 6>(), qs) * tool_in_flange(s);
+  T_B_T0_ = lab_tool_pose_B(s, q());
   return "";
 }
 
-void ArmPlant6::command_position(const Q6& theta_C) {
+void ArmPlant6::command_position(const QArm& theta_C) {
   if (amps_.quick_stopped) return;
   amps_.target_prev = amps_.target;
   amps_.target = theta_C;
   amps_.t_target_s = d_->time;
 }
 
-void ArmPlant6::command_effort(const Q6& effort_Nm) {
+void ArmPlant6::command_effort(const QArm& effort_Nm) {
   if (amps_.quick_stopped) return;
   effort_ = effort_Nm;
 }
@@ -360,7 +380,7 @@ void ArmPlant6::quick_stop() {
   if (s_.servo_mode == ServoMode::kTorque) amps_hold_ = true;  // the drives' own position loop holds
 }
 
-void ArmPlant6::release_quick_stop(const Q6& theta) {
+void ArmPlant6::release_quick_stop(const QArm& theta) {
   amps_.quick_stopped = false;
   amps_hold_ = false;
   amps_.fault = false;
@@ -398,7 +418,7 @@ Vec3<double> ArmPlant6::contact_force_B() const {
 void ArmPlant6::amps_torque(double* tau) {
   const double dt = s_.dt_s();
   const double frac = std::clamp((d_->time - amps_.t_target_s) / dt, 0.0, 1.0);
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < n_; ++i) {
     const size_t k = static_cast<size_t>(i);
     const int a = dadr_[k];
     double ref = amps_.target_prev(i) + frac * (amps_.target(i) - amps_.target_prev(i));
@@ -427,7 +447,7 @@ void ArmPlant6::step() {
   if (s_.servo_mode == ServoMode::kCsp || amps_hold_) {
     amps_torque(d_->qfrc_applied);
   } else {
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < n_; ++i) {
       const size_t k = static_cast<size_t>(i);
       d_->qfrc_applied[dadr_[k]] = std::clamp(effort_(i), -s_.torque_limit_Nm[k], s_.torque_limit_Nm[k]);
     }
@@ -437,26 +457,26 @@ void ArmPlant6::step() {
 
 double ArmPlant6::t_s() const { return d_->time; }
 
-Q6 ArmPlant6::q() const {
-  Q6 out;
-  for (int i = 0; i < 6; ++i) out(i) = d_->qpos[qadr_[static_cast<size_t>(i)]];
+QArm ArmPlant6::q() const {
+  QArm out(n_);
+  for (int i = 0; i < n_; ++i) out(i) = d_->qpos[qadr_[static_cast<size_t>(i)]];
   return out;
 }
 
-Q6 ArmPlant6::qdot() const {
-  Q6 out;
-  for (int i = 0; i < 6; ++i) out(i) = d_->qvel[dadr_[static_cast<size_t>(i)]];
+QArm ArmPlant6::qdot() const {
+  QArm out(n_);
+  for (int i = 0; i < n_; ++i) out(i) = d_->qvel[dadr_[static_cast<size_t>(i)]];
   return out;
 }
 
-Q6 ArmPlant6::gravity_Nm() const {
-  Q6 out;
-  for (int i = 0; i < 6; ++i) out(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
+QArm ArmPlant6::gravity_Nm() const {
+  QArm out(n_);
+  for (int i = 0; i < n_; ++i) out(i) = d_->qfrc_bias[dadr_[static_cast<size_t>(i)]];
   return out;
 }
 
 Wrench6 ArmPlant6::wrench_S_true() const {
-  // MuJoCo's force/torque sensor gives the force the parent (link 6) exerts on the holder's
+  // MuJoCo's force/torque sensor gives the force the parent (the last link) exerts on the holder's
   // subtree, in the site frame; the wrench on the arm is its reaction.
   Wrench6 w;
   for (int i = 0; i < 3; ++i) {

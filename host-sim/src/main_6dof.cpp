@@ -87,6 +87,8 @@ json summary_json(const Scenario6& s, const Summary6& r) {
   o["max_rate_step_rad_s"] = num(r.max_rate_step_rad_s);
   o["min_sigma"] = num(r.min_sigma);
   o["min_q5_abs_deg"] = num(r.min_q5_abs_rad * kDeg);
+  o["joints"] = r.joints;
+  o["min_limit_distance_deg"] = num(r.min_limit_distance_rad * kDeg);
   o["any_nan"] = r.any_nan;
   o["held_ticks"] = r.held_ticks;
   o["supervisor_state"] = r.supervisor_state;
@@ -124,6 +126,8 @@ std::string summary_text(const Scenario6& s, const Summary6& r) {
   std::snprintf(b, sizeof b, "  max joint rate %.3f rad/s, largest tick-to-tick rate change %.4f rad/s, min sigma %.4f\n",
                 r.max_joint_rate_rad_s, r.max_rate_step_rad_s, r.min_sigma);
   os << b;
+  std::snprintf(b, sizeof b, "  %d joints, closest approach of any joint to a limit %.2f deg\n", r.joints, r.min_limit_distance_rad * 57.29577951);
+  os << b;
   std::snprintf(b, sizeof b, "  %.2f s simulated in %.2f s wall: %.1fx real time\n", r.ticks * s.dt_s(), r.wall_s,
                 r.real_time_factor);
   os << b;
@@ -134,8 +138,9 @@ std::string trace_csv(const Trace6& t) {
   std::ostringstream os;
   os.precision(9);
   os << "t_s,vx,vy,vz,wx,wy,wz,fx,fy,fz,mx,my,mz,dx,dy,dz,rx,ry,rz,sigma_min,depth_m,refl_x,refl_y,refl_z";
-  for (int i = 1; i <= 6; ++i) os << ",theta_C" << i;
-  for (int i = 1; i <= 6; ++i) os << ",theta_A" << i;
+  const int joints = t.theta_C.empty() ? 6 : static_cast<int>(t.theta_C.front().size());
+  for (int i = 1; i <= joints; ++i) os << ",theta_C" << i;
+  for (int i = 1; i <= joints; ++i) os << ",theta_A" << i;
   os << "\n";
   for (size_t k = 0; k < t.t_s.size(); ++k) {
     os << t.t_s[k];

@@ -7,17 +7,18 @@ namespace ntrfc::sim {
 
 namespace {
 
-template <class S>
+template <class S, int N>
 Summary6 run(const Scenario6& s, Trace6* trace) {
-  Lab6<S> lab(s);
+  Lab6<S, N> lab(s);
   return detail::run_lab(lab, s, trace);
 }
 
 }  // namespace
 
 Summary6 run_6dof(const Scenario6& s, Trace6* trace) {
-  if (s.scalar == ScalarKind::kFloat) return run<float>(s, trace);
-  return run<double>(s, trace);
+  const bool seven = s.joint_count() == 7;
+  if (s.scalar == ScalarKind::kFloat) return seven ? run<float, 7>(s, trace) : run<float, 6>(s, trace);
+  return seven ? run<double, 7>(s, trace) : run<double, 6>(s, trace);
 }
 
 }  // namespace ntrfc::sim

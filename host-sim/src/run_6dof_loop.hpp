@@ -45,9 +45,13 @@ Summary6 run_lab(Lab& lab, const Scenario6& s, Trace6* trace) {
   Vec3<double> hand_tail = Vec3<double>::Zero();
   Vec<double, 6> F_lo = Vec<double, 6>::Constant(1e300), F_hi = Vec<double, 6>::Constant(-1e300);
   Vec<double, 6> cmd_final = Vec<double, 6>::Zero();
-  Q6 rate_prev = Q6::Zero();
+  const int nj = plant.joint_count();
+  const ChainModel<double, kMaxArmJoints>& chain = s.arm_description().chain;
+  QArm rate_prev = QArm::Zero(nj);
+  sum.joints = nj;
   sum.min_sigma = 1e300;
   sum.min_q5_abs_rad = 1e300;
+  sum.min_limit_distance_rad = 1e300;
   sum.depth_max_m = -1e300;
   const auto t_wall = std::chrono::steady_clock::now();
   int k = 0;
@@ -55,7 +59,7 @@ Summary6 run_lab(Lab& lab, const Scenario6& s, Trace6* trace) {
     lab.tick();  // the control tick, then the physics over the period
     const auto& out = lab.last();
     const Vec<double, 6> F_M = out.F_M.template cast<double>();
-    const Q6 rate = out.thetadot_C.template cast<double>();
+    const QArm rate = out.thetadot_C.template cast<double>();
     const Vec<double, 6> xdot_C = lab.xdot_C();
     const bool finite = F_M.allFinite() && rate.allFinite() && out.theta_C.allFinite();
     if (!finite) sum.any_nan = true;
@@ -77,8 +81,12 @@ Summary6 run_lab(Lab& lab, const Scenario6& s, Trace6* trace) {
     cmd_final = xdot_C;
 
     sum.max_contact_N = std::max(sum.max_contact_N, plant.contact_normal_N());
-    const Q6 q = plant.q();
+    const QArm q = plant.q();
     sum.min_q5_abs_rad = std::min(sum.min_q5_abs_rad, std::abs(q(4)));
+    for (int i = 0; i < nj; ++i) {
+      const JointModel<double>& j = chain.joints[static_cast<size_t>(i)];
+      sum.min_limit_distance_rad = std::min({sum.min_limit_distance_rad, q(i) - j.lower, j.upper - q(i)});
+    }
     const Vec3<double> tip = plant.peg_tip_B();
     const double depth = (T_env.R.transpose() * (tip - T_env.p)).x() + r;
     sum.depth_max_m = std::max(sum.depth_max_m, depth);
@@ -90,10 +98,13 @@ Summary6 run_lab(Lab& lab, const Scenario6& s, Trace6* trace) {
     }
     if (trace) {
       trace->t_s.push_back((k + 1) * s.dt_s());
-      Sample6 a, b, c, d, e;
+      Sample6 a, b, c;
+      JointSample d(static_cast<size_t>(nj)), e(static_cast<size_t>(nj));
       for (int i = 0; i < 6; ++i) {
         a[static_cast<size_t>(i)] = xdot_C(i);
         b[static_cast<size_t>(i)] = F_M(i);
+      }
+      for (int i = 0; i < nj; ++i) {
         d[static_cast<size_t>(i)] = static_cast<double>(out.theta_C(i));
         e[static_cast<size_t>(i)] = q(i);
       }
@@ -140,7 +151,7 @@ Summary6 run_lab(Lab& lab, const Scenario6& s, Trace6* trace) {
     sum.F_err_pct[a] = sum.F_theory_N[a] != 0 ? 100 * (sum.F_ss_N[a] - sum.F_theory_N[a]) / sum.F_theory_N[a] : 0;
   }
   sum.spring_final_m = plant.spring_deflection_m();
-  for (int i = 0; i < 6; ++i) sum.q_final_rad[static_cast<size_t>(i)] = plant.q()(i);
+  for (int i = 0; i < nj; ++i) sum.q_final_rad.push_back(plant.q()(i));
   sum.inserted = s.environment == Environment6::kHole && sum.depth_final_m >= s.hole_depth_m - 0.001;
   sum.amp_fault = plant.amps().fault;
   sum.amp_fault_joint = plant.amps().fault_joint;

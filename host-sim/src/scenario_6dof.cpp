@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <tuple>
 
 
@@ -58,14 +59,15 @@ config::Schema<Scenario6> make_schema() {
   s.text("arm", "control_link", &S::control_link, "model = \"urdf\": the tool's link, fixed to the tip (\"\": [tool])");
   s.then([](S& x) -> std::string {
     if (x.arm != "urdf") return "";
-    return config::load_urdf_model(x.source, "arm", x.urdf, x.base_link, x.tip_link, x.sensor_link, x.control_link, 6,
-                                   "the 6-dof laboratory runs 6", x.urdf_arm);
+    return config::load_urdf_model(x.source, "arm", x.urdf, x.base_link, x.tip_link, x.sensor_link, x.control_link, 7,
+                                   "the laboratory runs 6 or 7", x.urdf_arm);
   });
-  s.array("arm", "start_q_deg", &S::start_q_rad, "deg", any, "joint angles at the start (within the joints' limits)", kDeg).default_note = "the arm's";
-  s.array("arm", "armature_kgm2", &S::armature_kgm2, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint").default_note = "the arm's";
-  s.array("arm", "joint_damping_Nms", &S::joint_damping_Nms, "N m s", nonneg, "viscous friction B G^2 per joint").default_note = "the arm's";
-  s.array("arm", "joint_friction_Nm", &S::joint_friction_Nm, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)").default_note = "the arm's";
-  s.array("arm", "link_radius_m", &S::link_radius_m, "m", pos, "the links' capsules in the laboratory (their masses are the arm's)")
+  const auto joints = [](const S& x) { return x.joint_count(); };
+  s.per_axis("arm", "start_q_deg", &S::start_q_rad, joints, "deg", any, "joint angles at the start (within the joints' limits)", kDeg).default_note = "the arm's";
+  s.per_axis("arm", "armature_kgm2", &S::armature_kgm2, joints, "kg m^2", nonneg, "reflected rotor inertia J_m G^2 per joint").default_note = "the arm's";
+  s.per_axis("arm", "joint_damping_Nms", &S::joint_damping_Nms, joints, "N m s", nonneg, "viscous friction B G^2 per joint").default_note = "the arm's";
+  s.per_axis("arm", "joint_friction_Nm", &S::joint_friction_Nm, joints, "N m", nonneg, "Coulomb friction per joint (MuJoCo frictionloss)").default_note = "the arm's";
+  s.per_axis("arm", "link_radius_m", &S::link_radius_m, joints, "m", pos, "the links' capsules in the laboratory (their masses are the arm's)")
       .default_note = "the arm's; 0.04 from URDF";
   s.array("tool", "xyz_m", &S::tool_xyz_m, "m", any, "tool point (peg tip centre) in the flange frame").default_note = "the arm's";
   s.array("tool", "rpy_deg", &S::tool_rpy_rad, "deg", any, "tool orientation in the flange frame; its X is the peg's axis", kDeg).default_note = "the arm's";
@@ -88,11 +90,11 @@ config::Schema<Scenario6> make_schema() {
   s.number("servo", "damping_ratio", &S::damping_ratio, "", pos, "CSP position loop damping");
   s.number("servo", "integral_ratio", &S::integral_ratio, "", Range::closed(0, 10),
            "CSP position loop integral gain, ki = kp w integral_ratio (w = 2 pi bandwidth; 0: none, gravity then sags)");
-  s.array("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, "deg/s", pos, "joint rate limits", kDeg).default_note = "the arm's";
-  s.array("servo", "torque_limit_Nm", &S::torque_limit_Nm, "N m", pos, "amplifier torque limits").default_note = "the arm's";
+  s.per_axis("servo", "velocity_limit_deg_s", &S::velocity_limit_rad_s, joints, "deg/s", pos, "joint rate limits", kDeg).default_note = "the arm's";
+  s.per_axis("servo", "torque_limit_Nm", &S::torque_limit_Nm, joints, "N m", pos, "amplifier torque limits").default_note = "the arm's";
   s.number("servo", "following_error_deg", &S::following_error_rad, "deg", pos, "the amplifiers' own following-error fault", kDeg);
-  s.array("servo", "kP_Nm_per_rad", &S::kP_Nm_per_rad, "N m/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
-  s.array("servo", "kD_Nms_per_rad", &S::kD_Nms_per_rad, "N m s/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
+  s.per_axis("servo", "kP_Nm_per_rad", &S::kP_Nm_per_rad, joints, "N m/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
+  s.per_axis("servo", "kD_Nms_per_rad", &S::kD_Nms_per_rad, joints, "N m s/rad", nonneg, "the firmware's PD (torque mode)").default_note = "the arm's";
   s.array("ntrfc", "K_F_lin_in_per_lbf_s", &S::K_F_lin_m_per_Ns, "in/(lbf s)",
           Range::non_positive("(K_F > 0 is unstable, paper Eq. 9)"), "FMA gain on the forces", kKF);
   s.array("ntrfc", "K_F_ang_rad_per_Nms", &S::K_F_ang_rad_per_Nms, "rad/(N m s)",
@@ -102,6 +104,11 @@ config::Schema<Scenario6> make_schema() {
   s.number("ntrfc", "lowpass_hz", &S::lowpass_hz, "Hz", nonneg, "FMA low-pass corner (0: off)");
   s.number("ntrfc", "sigma_threshold", &S::sigma_threshold, "", pos, "damped least squares below this sigma_min");
   s.number("ntrfc", "lambda_max", &S::lambda_max, "", nonneg, "the largest damping");
+  s.number("ntrfc", "null_space_gain", &S::null_space_gain, "", Range::closed(0, 1),
+           "7 joints: the push away from the joint limits, as a fraction of each joint's rate limit (0: off)");
+  s.number("ntrfc", "null_space_zone_deg", &S::null_space_zone_rad, "deg", Range::closed(0.1, 180), "... it starts this far from a limit", kDeg);
+  s.number("ntrfc", "null_space_margin_deg", &S::null_space_margin_rad, "deg", Range::closed(0, 180),
+           "... and is whole this far from it (less than the zone)", kDeg);
   s.flag("ntrfc", "payload_compensation", &S::payload_compensation, "subtract the holder's and the peg's weight");
   s.choice("fma", "law", &S::fma_law, {"paper", "shaped"}, "paper: xdot_M = xdot_C - K_F F_M; shaped: docs/contact-transients.md");
   s.number("fma", "boost", &S::fma_boost, "", Range::closed(0, 100), "shaped: beta, the schedule's extra gain");
@@ -176,23 +183,31 @@ std::string validate_scenario_6dof(const Scenario6& s) {
   }
   const ArmDescription& arm = s.arm_description();
   // An arm from URDF: what the file cannot say, the scenario must.
-  for (const auto& [v, key, what] : {std::tuple<const Arr6*, const char*, const char*>{&s.start_q_rad, "arm.start_q_deg", "a start pose"},
+  const std::size_t n = static_cast<std::size_t>(s.joint_count());
+  for (const auto& [v, key, what] : {std::tuple<const JointValues*, const char*, const char*>{&s.start_q_rad, "arm.start_q_deg", "a start pose"},
                                      {&s.armature_kgm2, "arm.armature_kgm2", "the rotors' reflected inertia"},
                                      {&s.torque_limit_Nm, "servo.torque_limit_Nm", "effort limits"},
                                      {&s.velocity_limit_rad_s, "servo.velocity_limit_deg_s", "velocity limits"}})
     for (double x : *v)
       if (std::isnan(x)) return std::string(key) + ": missing (the arm's URDF does not give " + what + ")";
   if (s.servo_mode == ServoMode::kTorque)
-    for (const auto& [v, key] : {std::pair<const Arr6*, const char*>{&s.kP_Nm_per_rad, "servo.kP_Nm_per_rad"}, {&s.kD_Nms_per_rad, "servo.kD_Nms_per_rad"}})
+    for (const auto& [v, key] : {std::pair<const JointValues*, const char*>{&s.kP_Nm_per_rad, "servo.kP_Nm_per_rad"}, {&s.kD_Nms_per_rad, "servo.kD_Nms_per_rad"}})
       for (double x : *v)
         if (std::isnan(x)) return std::string(key) + ": missing (torque mode; the arm's URDF does not give the gains)";
-  for (int i = 0; i < 6; ++i) {
-    const double q = s.start_q_rad[static_cast<size_t>(i)];
-    const JointModel<double>& j = arm.chain.joints[static_cast<size_t>(i)];
+  for (const auto& [v, key] : {std::pair<const JointValues*, const char*>{&s.start_q_rad, "arm.start_q_deg"}, {&s.armature_kgm2, "arm.armature_kgm2"},
+                               {&s.joint_damping_Nms, "arm.joint_damping_Nms"}, {&s.joint_friction_Nm, "arm.joint_friction_Nm"},
+                               {&s.link_radius_m, "arm.link_radius_m"}, {&s.velocity_limit_rad_s, "servo.velocity_limit_deg_s"},
+                               {&s.torque_limit_Nm, "servo.torque_limit_Nm"}, {&s.kP_Nm_per_rad, "servo.kP_Nm_per_rad"},
+                               {&s.kD_Nms_per_rad, "servo.kD_Nms_per_rad"}})
+    if (v->size() != n) return std::string(key) + ": needs " + std::to_string(n) + " values, one per joint (got " + std::to_string(v->size()) + ")";
+  for (std::size_t i = 0; i < n; ++i) {
+    const double q = s.start_q_rad[i];
+    const JointModel<double>& j = arm.chain.joints[i];
     if (!(q >= j.lower && q <= j.upper))
       return "arm.start_q_deg: joint " + std::to_string(i + 1) + " at " + fmt(q / kDeg) + " deg is outside its range [" +
              fmt(j.lower / kDeg) + ", " + fmt(j.upper / kDeg) + "] (" + arm.name + ")";
   }
+  if (!(s.null_space_margin_rad < s.null_space_zone_rad)) return "ntrfc.null_space_margin_deg: must be less than ntrfc.null_space_zone_deg";
   if (s.master_timeout_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.master_timeout_ms: more than 60000 control ticks";
   if (s.ft_frozen_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.ft_frozen_ms: more than 60000 control ticks";
   if (s.ft_stale_ticks < 1 || s.ft_stale_ticks > 60000) return "supervisor.ft_stale_ticks: must be in 1..60000";
@@ -214,26 +229,31 @@ const ArmDescription& Scenario6::arm_description() const {
 
 void Scenario6::fill_from_arm() {
   const ArmDescription& a = arm_description();
-  auto fill6 = [](Arr6& v, const ArmArray& from) {
-    for (std::size_t i = 0; i < 6; ++i)
+  const std::size_t n = static_cast<std::size_t>(a.dof);
+  // Missing (an empty list) or NaN: the arm's value. A list of another length stays as it is
+  // (validate names it).
+  auto fill = [n](JointValues& v, const ArmArray& from) {
+    if (v.empty()) v.assign(n, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t i = 0; i < v.size() && i < n; ++i)
       if (std::isnan(v[i])) v[i] = from[i];
   };
-  fill6(start_q_rad, a.start_q);
-  fill6(armature_kgm2, a.armature_kgm2);
-  fill6(joint_damping_Nms, a.damping_Nms);
-  fill6(joint_friction_Nm, a.friction_Nm);
-  fill6(link_radius_m, a.link_radius_m);
+  fill(start_q_rad, a.start_q);
+  fill(armature_kgm2, a.armature_kgm2);
+  fill(joint_damping_Nms, a.damping_Nms);
+  fill(joint_friction_Nm, a.friction_Nm);
+  fill(link_radius_m, a.link_radius_m);
   for (double& r : link_radius_m)
     if (std::isnan(r)) r = 0.04;  // URDF's links have no radius here: a placeholder capsule
-  fill6(torque_limit_Nm, a.torque_limit_Nm);
-  fill6(kP_Nm_per_rad, a.kP_Nm_per_rad);
-  fill6(kD_Nms_per_rad, a.kD_Nms_per_rad);
+  fill(torque_limit_Nm, a.torque_limit_Nm);
+  fill(kP_Nm_per_rad, a.kP_Nm_per_rad);
+  fill(kD_Nms_per_rad, a.kD_Nms_per_rad);
   if (servo_mode == ServoMode::kCsp) {  // the drives close their own loops: the firmware's PD is unused
-    for (Arr6* v : {&kP_Nm_per_rad, &kD_Nms_per_rad})
+    for (JointValues* v : {&kP_Nm_per_rad, &kD_Nms_per_rad})
       for (double& x : *v)
         if (std::isnan(x)) x = 0;  // an arm from URDF gives no gains
   }
-  for (std::size_t i = 0; i < 6; ++i)
+  if (velocity_limit_rad_s.empty()) velocity_limit_rad_s.assign(n, std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < velocity_limit_rad_s.size() && i < n; ++i)
     if (std::isnan(velocity_limit_rad_s[i])) velocity_limit_rad_s[i] = a.chain.joints[i].max_rate;
   // The tool: the arm's, where the file names neither coordinate.
   for (std::size_t i = 0; i < 3; ++i) {

@@ -1,6 +1,8 @@
 // The 6-dof laboratory on MuJoCo: the generated model against the firmware's kinematics, the
 // sensor against the payload model, and the paper's section-4 runs (issue 4).
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -267,7 +269,7 @@ TEST(Sim6Scenario, BadInputsGetOneLine) {
 // Every scenario shipped in host-sim/scenarios loads.
 TEST(Sim6Scenario, ShippedScenariosLoad) {
   for (const char* n : {"6dof_corner.toml", "6dof_z.toml", "6dof_phantom.toml", "6dof_peg_hole.toml", "6dof_singularity.toml",
-                        "6dof_corner_urdf.toml"}) {
+                        "6dof_corner_urdf.toml", "7dof_corner_panda.toml", "7dof_free_panda.toml"}) {
     const Scenario6Load l = load_scenario_6dof(scenario_path(n), {});
     EXPECT_TRUE(l.ok) << n << ": " << l.error;
   }
@@ -301,9 +303,32 @@ TEST(Sim6Urdf, CornerFromTheUrdfIsTheBuiltInCorner) {
 // The laboratory's model is generated from the loaded chain; MuJoCo 2.2.2 imports URDF itself.
 // At 20 poses of each shipped arm, the generated model's link frames are MuJoCo's own import's.
 TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
-  for (const char* file : {"merlin_mr6500.urdf", "puma560.urdf"}) {
-    const std::string urdf = std::string(NTRFC_SOURCE_DIR) + "/board/robots/" + file;
-    Scenario6 s = load("6dof_corner_urdf.toml", {"environment.kind=\"none\"", std::string("arm.urdf=\"../../board/robots/") + file + "\""});
+  struct Arm {
+    const char* file;
+    const char* scenario;
+    const char* joint;  // the file's joint and link names, numbered from 1
+    const char* link;
+  };
+  for (const Arm& arm : {Arm{"merlin_mr6500.urdf", "6dof_corner_urdf.toml", "joint_", "link_"},
+                         Arm{"puma560.urdf", "6dof_corner_urdf.toml", "joint_", "link_"},
+                         Arm{"panda.urdf", "7dof_corner_panda.toml", "panda_joint", "panda_link"}}) {
+    const char* file = arm.file;
+    std::string urdf = std::string(NTRFC_SOURCE_DIR) + "/board/robots/" + file;
+    if (std::string(file) == "panda.urdf") {
+      // The Panda's file is kinematics only, and MuJoCo refuses moving bodies without mass: the
+      // same file with MuJoCo's own URDF extension bounding the masses (frames do not depend on them).
+      std::ifstream in(urdf);
+      std::stringstream text;
+      text << in.rdbuf();
+      std::string xml = text.str();
+      const std::string robot = "<robot name=\"panda\">";
+      ASSERT_NE(xml.find(robot), std::string::npos);
+      xml.insert(xml.find(robot) + robot.size(), "<mujoco><compiler boundmass='0.01' boundinertia='1e-6'/></mujoco>");
+      urdf = testing::TempDir() + "panda_with_bounded_mass.urdf";
+      std::ofstream(urdf) << xml;
+    }
+    Scenario6 s = load(arm.scenario, {"environment.kind=\"none\"", std::string("arm.urdf=\"../../board/robots/") + file + "\""});
+    const int n = s.joint_count();
     ASSERT_TRUE(s.urdf_arm) << file;
     char err[1000] = "";
     mjModel* own = mj_loadXML(urdf.c_str(), nullptr, err, sizeof err);
@@ -312,7 +337,7 @@ TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
     std::srand(11);
     double worst = 0;
     for (int trial = 0; trial < 20; ++trial) {
-      for (int i = 0; i < 6; ++i) {
+      for (int i = 0; i < n; ++i) {
         const JointModel<double>& j = s.urdf_arm->chain.joints[static_cast<size_t>(i)];
         const double u = std::rand() / static_cast<double>(RAND_MAX);
         s.start_q_rad[static_cast<size_t>(i)] = j.lower + u * (j.upper - j.lower);
@@ -320,14 +345,14 @@ TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
       ArmPlant6 lab;
       ASSERT_EQ(lab.load(s), "");
       mj_forward(lab.model(), lab.data());
-      for (int i = 0; i < 6; ++i) {
-        const int jid = mj_name2id(own, mjOBJ_JOINT, ("joint_" + std::to_string(i + 1)).c_str());
+      for (int i = 0; i < n; ++i) {
+        const int jid = mj_name2id(own, mjOBJ_JOINT, (arm.joint + std::to_string(i + 1)).c_str());
         ASSERT_GE(jid, 0) << file;
         od->qpos[own->jnt_qposadr[jid]] = s.start_q_rad[static_cast<size_t>(i)];
       }
       mj_kinematics(own, od);
-      for (int i = 1; i <= 6; ++i) {
-        const int ob = mj_name2id(own, mjOBJ_BODY, ("link_" + std::to_string(i)).c_str());
+      for (int i = 1; i <= n; ++i) {
+        const int ob = mj_name2id(own, mjOBJ_BODY, (arm.link + std::to_string(i)).c_str());
         const int lb = mj_name2id(lab.model(), mjOBJ_BODY, ("link" + std::to_string(i)).c_str());
         ASSERT_GE(ob, 0) << file;
         for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(od->xpos[3 * ob + k] - lab.data()->xpos[3 * lb + k]));
@@ -339,4 +364,113 @@ TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
     mj_deleteData(od);
     mj_deleteModel(own);
   }
+}
+
+// ---- A 7-joint arm in the laboratory (issue 14): the Franka Panda from its URDF --------------
+
+// The paper's corner script on the Panda (7dof_corner_panda.toml: K_F three times the paper's, so
+// the forces stay within the Panda's 12 N m wrist drives), in double and in float: every axis
+// within 3% of v_C/K_F, no hold, the corner touched.
+TEST(Sim7Panda, CornerSteadyForcesAreRateOverKF) {
+  for (const char* scalar : {"double", "float"}) {
+    const Scenario6 s = load("7dof_corner_panda.toml", {std::string("run.scalar=\"") + scalar + "\""});
+    ASSERT_EQ(s.joint_count(), 7);
+    const Summary6 r = run_6dof(s);
+    expect_steady_forces(r, 3.0, scalar);
+    EXPECT_EQ(r.joints, 7);
+    EXPECT_EQ(r.held_ticks, 0);
+    EXPECT_GT(r.max_contact_N, 10.0) << "the corner was never touched";
+    for (int i = 0; i < 3; ++i) EXPECT_GT(std::fabs(r.F_ss_N[static_cast<size_t>(i)]), 15.0) << "axis " << i;
+    std::printf("Panda corner (%s): F_ss {%.3f, %.3f, %.3f} lbf, v/K_F {%.3f, %.3f, %.3f} lbf, error {%+.3f, %+.3f, %+.3f} %%, "
+                "peak-to-peak {%.3f, %.3f, %.3f} lbf\n",
+                scalar, r.F_ss_N[0] / kNewtonPerLbf, r.F_ss_N[1] / kNewtonPerLbf, r.F_ss_N[2] / kNewtonPerLbf,
+                r.F_theory_N[0] / kNewtonPerLbf, r.F_theory_N[1] / kNewtonPerLbf, r.F_theory_N[2] / kNewtonPerLbf, r.F_err_pct[0],
+                r.F_err_pct[1], r.F_err_pct[2], r.F_pp_N[0] / kNewtonPerLbf, r.F_pp_N[1] / kNewtonPerLbf, r.F_pp_N[2] / kNewtonPerLbf);
+  }
+}
+
+// At the paper's own K_F the corner's forces (12, 24, 18 lbf) need more than the Panda's wrist
+// drives give (12 N m on joints 5 to 7): the drives saturate, the joints fall behind and the
+// supervisor stops the arm on its following-error limit. A controlled stop: no NaN, no jump.
+TEST(Sim7Panda, ThePapersForcesExceedTheWristDrivesAndTheSupervisorStops) {
+  const Scenario6 s = load("7dof_corner_panda.toml", {"ntrfc.K_F_lin_in_per_lbf_s=[-0.0083, -0.0083, -0.0083]"});
+  const Summary6 r = run_6dof(s);
+  EXPECT_FALSE(r.ok);
+  EXPECT_FALSE(r.any_nan);
+  EXPECT_EQ(r.supervisor_state, "fault");
+  EXPECT_EQ(r.supervisor_reason, "servo following error");
+  EXPECT_LT(r.max_force_N, 24 * kNewtonPerLbf) << "it stopped before the paper's Y force";
+  std::printf("Panda at the paper's K_F: stopped (%s) at a largest |f_M| of %.1f N\n", r.supervisor_reason.c_str(), r.max_force_N);
+}
+
+namespace {
+
+// The tool's turn about its start frame's z, from the arm's joint angles through the firmware's
+// kinematics, against the commanded rate's integral: the worst difference over the run (rad),
+// and the tool point's largest drift (m).
+struct TurnTracking {
+  double commanded_rad = 0, achieved_rad = 0, worst_error_rad = 0, worst_drift_m = 0;
+};
+
+TurnTracking turn_tracking(const Scenario6& s, const Trace6& t) {
+  TurnTracking out;
+  QArm q(s.joint_count());
+  for (int i = 0; i < s.joint_count(); ++i) q(i) = s.start_q_rad[static_cast<size_t>(i)];
+  const Transform<double> T0 = lab_tool_pose_B(s, q);
+  double commanded = 0, unwrapped = 0, last = 0;
+  for (size_t k = 0; k < t.t_s.size(); ++k) {
+    commanded += t.xdot_C[k][5] * s.dt_s();
+    for (int i = 0; i < s.joint_count(); ++i) q(i) = t.theta_A[k][static_cast<size_t>(i)];
+    const Transform<double> T = lab_tool_pose_B(s, q);
+    const Mat3<double> R = T0.R.transpose() * T.R;
+    const double a = std::atan2(R(1, 0), R(0, 0));
+    double d = a - last;
+    d -= 2 * M_PI * std::round(d / (2 * M_PI));
+    unwrapped += d;
+    last = a;
+    out.worst_error_rad = std::max(out.worst_error_rad, std::fabs(unwrapped - commanded));
+    out.worst_drift_m = std::max(out.worst_drift_m, (T.p - T0.p).norm());
+  }
+  out.commanded_rad = commanded;
+  out.achieved_rad = unwrapped;
+  return out;
+}
+
+}  // namespace
+
+// The 60 s free-motion run whose path drives joint 7 into its limit (7dof_free_panda.toml): with
+// the null space the closest any joint comes to a limit stays above the configured margin (0.1
+// rad) and the tool turns as commanded; without it joint 7 stops on its limit and the turn falls
+// short by more than half a radian.
+TEST(Sim7Panda, NullSpaceKeepsTheJointsOffTheirLimitsWhileTheToolTurns) {
+  const Scenario6 s = load("7dof_free_panda.toml");
+  Trace6 with_trace, without_trace;
+  const Summary6 with = run_6dof(s, &with_trace);
+  Scenario6 off = s;
+  off.null_space_gain = 0;
+  const Summary6 without = run_6dof(off, &without_trace);
+  ASSERT_TRUE(with.ok) << with.supervisor_reason;
+  ASSERT_FALSE(with.any_nan || without.any_nan);
+  const TurnTracking a = turn_tracking(s, with_trace), b = turn_tracking(off, without_trace);
+  EXPECT_GT(a.commanded_rad, 1.1);
+  EXPECT_GE(with.min_limit_distance_rad, s.null_space_margin_rad);
+  EXPECT_LT(a.worst_error_rad, 0.02);
+  EXPECT_LT(a.worst_drift_m, 0.002);
+  EXPECT_LT(without.min_limit_distance_rad, 0.01);  // on its stop
+  EXPECT_GT(b.worst_error_rad, 0.5);
+  std::printf("Panda free motion, 60 s, commanded turn %.3f rad:\n"
+              "  null space on:  closest to a limit %.3f rad (margin %.3f), turned %.3f rad, worst turn error %.4f rad, "
+              "tool point drift %.2f mm, max joint rate %.3f rad/s\n"
+              "  null space off: closest to a limit %.3f rad, turned %.3f rad, worst turn error %.4f rad, tool point drift %.2f mm\n",
+              a.commanded_rad, with.min_limit_distance_rad, s.null_space_margin_rad, a.achieved_rad, a.worst_error_rad,
+              1e3 * a.worst_drift_m, with.max_joint_rate_rad_s, without.min_limit_distance_rad, b.achieved_rad, b.worst_error_rad,
+              1e3 * b.worst_drift_m);
+}
+
+// A 6-value joint list for the 7-joint arm is refused by name.
+TEST(Sim7Panda, AJointListOfTheWrongLengthIsRefused) {
+  const Scenario6Load l = load_scenario_6dof(scenario_path("7dof_corner_panda.toml"), {"arm.start_q_deg=[0, -45, 0, -135, 0, 90]"});
+  EXPECT_FALSE(l.ok);
+  EXPECT_NE(l.error.find("arm.start_q_deg: must be a number or an array of 7 numbers, one per axis or joint (got 6)"), std::string::npos)
+      << l.error;
 }

@@ -266,3 +266,11 @@ TEST(BoardUrdf, RefusalsNameTheFileAndTheElement) {
     EXPECT_EQ(l.error.find('\n'), std::string::npos) << l.error;
   }
 }
+
+// The 7-joint laboratory runs in-process (test_sim_6dof's Sim7Panda); the board over CAN refuses
+// a 7-joint arm in one line.
+TEST(Sim6OverCan, ASevenJointArmIsRefusedInOneLine) {
+  const Summary6 r = run_6dof_can(scenario("7dof_corner_panda.toml"), layout("merlin_3bus.toml"));
+  EXPECT_NE(r.error.find("the board over CAN drives 6-joint arms so far (this arm has 7)"), std::string::npos) << r.error;
+  EXPECT_EQ(r.ticks, 0);
+}

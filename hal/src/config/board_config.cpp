@@ -182,6 +182,7 @@ void BoardConfig::fill_from_arm() {
 namespace {
 
 std::string validate(const BoardConfig& c) {
+  if (!(c.null_space_margin_rad < c.null_space_zone_rad)) return "ntrfc.null_space_margin: must be less than ntrfc.null_space_zone";
   if (c.buses.empty()) return "bus: at least one [[bus]] table is needed (name, interface)";
   for (std::size_t b = 0; b < c.buses.size(); ++b) {
     const std::string sec = "bus[" + std::to_string(b) + "]";
@@ -305,6 +306,12 @@ Schema<BoardConfig> make_schema() {
   s.number("ntrfc", "sigma_threshold", &C::sigma_threshold, "", Range::closed(0, 1),
            "resolved rate (arms): damped least squares below this smallest singular value of J_M");
   s.number("ntrfc", "lambda_max", &C::lambda_max, "", Range::closed(0, 1), "resolved rate (arms): the largest damping");
+  s.number("ntrfc", "null_space_gain", &C::null_space_gain, "", Range::closed(0, 1),
+           "resolved rate (7 joints): the push away from the joint limits, as a fraction of each joint's rate limit; 0: off");
+  s.number("ntrfc", "null_space_zone", &C::null_space_zone_rad, "rad or m", Range::closed(1e-3, 10),
+           "... it starts this far from a limit");
+  s.number("ntrfc", "null_space_margin", &C::null_space_margin_rad, "rad or m", Range::closed(0, 10),
+           "... and is whole this far from it (less than the zone)");
   s.choice("fma", "law", &C::fma_law, {"paper", "shaped"},
            "paper: xdot_M = s xdot_C - K_F F_M; shaped: with the contact gain schedule and bounded force-rate damping (docs/contact-transients.md)");
   s.number("fma", "boost", &C::fma_boost, "", Range::closed(0, 100), "shaped: beta, the schedule's extra gain (mu in [1, 1 + beta])");

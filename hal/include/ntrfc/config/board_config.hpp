@@ -88,6 +88,11 @@ struct BoardConfig {
   double lpf_cutoff_hz = 0;       ///< the FMA low-pass corner (0: off)
   double sigma_threshold = 0.04;  ///< resolved rate: damped least squares below this sigma_min (arms)
   double lambda_max = 0.04;       ///< ... with at most this damping
+  // resolved rate on a 7-joint arm: the null-space push away from the joint limits (resolved_rate.hpp
+  // NullSpaceParams; 0 gain: off)
+  double null_space_gain = 0;          ///< fraction of each joint's rate limit at full push
+  double null_space_zone_rad = 0.5;    ///< the push starts this far from a limit
+  double null_space_margin_rad = 0.1;  ///< ... and is full this far from it
   // [fma] the FMA law (firmware/include/ntrfc/ntrfc_law.hpp, docs/contact-transients.md). The
   // paper's by default on the boards: the shaped law is measured better on the 1P only so far.
   FmaLaw fma_law = FmaLaw::kPaper;

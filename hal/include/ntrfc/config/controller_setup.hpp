@@ -35,6 +35,9 @@ SerialChainConfig<S, N> arm_kinematics(const BoardConfig& c) {
   k.payload_com_S = Vec3<double>(c.payload_com_S_m[0], c.payload_com_S_m[1], c.payload_com_S_m[2]).cast<S>();
   k.resolved_rate.sigma_threshold = static_cast<S>(c.sigma_threshold);
   k.resolved_rate.lambda_max = static_cast<S>(c.lambda_max);
+  k.null_space.gain = static_cast<S>(c.null_space_gain);
+  k.null_space.zone_rad = static_cast<S>(c.null_space_zone_rad);
+  k.null_space.margin_rad = static_cast<S>(c.null_space_margin_rad);
   return k;
 }
 

@@ -141,8 +141,9 @@ class Schema : public SchemaCore {
   }
   /// One value per axis or joint (a std::vector sized by count_of); a single number fills all.
   FieldDef& per_axis(const char* sec, const char* key, std::vector<double> T::*m, std::function<int(const T&)> count_of,
-                     const char* unit, Range r, const char* doc) {
+                     const char* unit, Range r, const char* doc, double to_si = 1) {
     FieldDef f = vector_field(sec, key, m, unit, std::move(r), doc);
+    f.to_si = to_si;
     f.kind = Kind::kNumbers;
     f.count = 0;
     f.broadcast = true;

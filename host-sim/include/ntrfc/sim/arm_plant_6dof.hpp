@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "ntrfc/arms.hpp"
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/rigid.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
@@ -24,6 +25,8 @@ namespace ntrfc::sim {
 
 using Wrench6 = Vec<double, 6>;
 using Q6 = Joints<double, 6>;
+/// The laboratory arm's joint values: 6 or 7 (the arm's joint count), at most kMaxArmJoints.
+using QArm = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxArmJoints, 1>;
 
 /// The laboratory as a board config (config/board_config.hpp): the arm, the control rate, the
 /// controller's gains and limits, the tool and the payload (holder + peg) outboard of the sensor,
@@ -32,9 +35,13 @@ using Q6 = Joints<double, 6>;
 config::BoardConfig board_config_of(const Scenario6& s);
 
 /// The controller's view of the laboratory: config::arm_kinematics of board_config_of(s), in the
-/// controller's scalar (double or float).
-template <class S = double>
-SerialChainConfig<S, 6> lab_kinematics(const Scenario6& s);
+/// controller's scalar (double or float), for the arm's N = 6 or 7 joints.
+template <class S = double, int N = 6>
+SerialChainConfig<S, N> lab_kinematics(const Scenario6& s);
+
+/// The tool frame {T} in the base at joint angles q, from the firmware's kinematics of the
+/// scenario's arm (lab_kinematics).
+Transform<double> lab_tool_pose_B(const Scenario6& s, const QArm& q);
 
 /// The MJCF text of the laboratory (arm, sensor, tool, environment) for a scenario.
 std::string lab_mjcf(const Scenario6& s);
@@ -43,9 +50,9 @@ std::string lab_mjcf(const Scenario6& s);
 /// PID with velocity feed-forward, gains from the bandwidth and the joint's inertia at the start
 /// pose, velocity and torque limits, following-error detection (then it holds where it is).
 struct CspAmps {
-  Q6 kp = Q6::Zero(), kd = Q6::Zero(), ki = Q6::Zero();
-  Q6 integral = Q6::Zero();
-  Q6 target_prev = Q6::Zero(), target = Q6::Zero();
+  QArm kp, kd, ki;
+  QArm integral;
+  QArm target_prev, target;
   double t_target_s = 0;    ///< when the current target arrived
   bool fault = false;
   bool quick_stopped = false;
@@ -68,10 +75,12 @@ class ArmPlant6 {
   void step();
 
   double t_s() const;
-  Q6 q() const;
-  Q6 qdot() const;
+  /// The arm's joints: 6 or 7.
+  int joint_count() const { return n_; }
+  QArm q() const;
+  QArm qdot() const;
   /// The joint torques gravity (and the small velocity terms) need now: a board's feed-forward.
-  Q6 gravity_Nm() const;
+  QArm gravity_Nm() const;
   /// The wrench the tool exerts on the arm at the sensor, in {S} (force N, moment N m about the
   /// sensor origin): what an ideal sensor reads, before noise, bias and quantisation.
   Wrench6 wrench_S_true() const;
@@ -79,14 +88,14 @@ class ArmPlant6 {
   Wrench6 wrench_S_measured();
 
   /// CSP: a new target (joint positions at the next SYNC). Torque mode: the effort to apply.
-  void command_position(const Q6& theta_C);
-  void command_effort(const Q6& effort_Nm);
+  void command_position(const QArm& theta_C);
+  void command_effort(const QArm& effort_Nm);
   const CspAmps& amps() const { return amps_; }
   /// CiA 402 quick stop: each drive stops and holds the position where the quick stop found
   /// its joint, and takes no new target.
   void quick_stop();
   /// After a reset: the drives take targets again, starting from `theta` (where they hold).
-  void release_quick_stop(const Q6& theta);
+  void release_quick_stop(const QArm& theta);
   /// Fault reset: the following-error fault cleared (the drives still hold where they are).
   void clear_fault();
   /// A seized joint (fault injection): joint `j` held where it is by a brake, or released.
@@ -115,8 +124,9 @@ class ArmPlant6 {
   mjData_* d_ = nullptr;
   CspAmps amps_;
   bool amps_hold_ = false;  ///< torque mode after a quick stop: the drives' own position loop holds
-  Q6 effort_ = Q6::Zero();
-  std::array<int, 6> qadr_{}, dadr_{};
+  int n_ = 6;
+  QArm effort_;
+  std::array<int, kMaxArmJoints> qadr_{}, dadr_{};
   int spring_qadr_ = -1;
   int force_adr_ = -1, torque_adr_ = -1;
   int peg_body_ = -1, peg_geom_ = -1, tip_site_ = -1;

@@ -87,12 +87,12 @@ class SimForceTorque6 final : public hal::ForceTorqueSensor<Scalar, 6> {
   ArmPlant6& plant_;
 };
 
-/// The six servo amplifiers: position mode (CSP) takes theta_C; torque mode applies the
+/// The arm's servo amplifiers (N = 6 or 7, the plant's joint count): position mode (CSP) takes theta_C; torque mode applies the
 /// firmware's PD effort plus the board's gravity feed-forward (the model's, as a board would
 /// compute from its own). A following error faults the drives (they hold where they are); a
 /// quick stop holds every joint where it found it until activate(). recover() clears the fault.
-template <class Scalar>
-class SimServoAmps6 final : public hal::ServoAmplifiers<Scalar, 6> {
+template <class Scalar, int N = 6>
+class SimServoAmps6 final : public hal::ServoAmplifiers<Scalar, N> {
  public:
   SimServoAmps6(ArmPlant6& plant, ServoMode mode) : plant_(plant), mode_(mode) {}
 
@@ -109,15 +109,15 @@ class SimServoAmps6 final : public hal::ServoAmplifiers<Scalar, 6> {
     plant_.clear_fault();
     return hal::Result::kOk;
   }
-  hal::DeviceStatus read_state(hal::JointState<Scalar, 6>& s) override {
-    s.theta_A = plant_.q().cast<Scalar>();
-    s.thetadot_A = plant_.qdot().cast<Scalar>();
+  hal::DeviceStatus read_state(hal::JointState<Scalar, N>& s) override {
+    s.theta_A = plant_.q().head(N).template cast<Scalar>();
+    s.thetadot_A = plant_.qdot().head(N).template cast<Scalar>();
     return plant_.amps().fault ? hal::DeviceStatus::kFault : hal::DeviceStatus::kOk;
   }
-  hal::DeviceStatus write_command(const hal::JointCommand<Scalar, 6>& c) override {
+  hal::DeviceStatus write_command(const hal::JointCommand<Scalar, N>& c) override {
     if (!active_) return hal::DeviceStatus::kFault;
     if (mode_ == ServoMode::kCsp) plant_.command_position(c.theta_C.template cast<double>());
-    else plant_.command_effort(c.effort.template cast<double>() + plant_.gravity_Nm());
+    else plant_.command_effort(QArm(c.effort.template cast<double>()) + plant_.gravity_Nm());
     return plant_.amps().fault ? hal::DeviceStatus::kFault : hal::DeviceStatus::kOk;
   }
   void quick_stop() override { plant_.quick_stop(); }

@@ -22,10 +22,12 @@
 
 namespace ntrfc::sim {
 
-template <class S>
+/// N: the arm's joints, 6 or 7 (the scenario's arm must have them).
+template <class S, int N = 6>
 class Lab6 {
  public:
-  using Kin = SerialChainKinematics<S, 6>;
+  static constexpr int kJoints = N;
+  using Kin = SerialChainKinematics<S, N>;
   using Controller = NtrfcController<S, Kin>;
   using Runtime = hal::BoardRuntime<Controller>;
   using Sup = typename Runtime::Sup;
@@ -38,11 +40,15 @@ class Lab6 {
         ft_(plant_),
         amps_(plant_, s.servo_mode),
         faulty_(master_, ft_, amps_, nullptr, *faults_),
-        ctl_(Kin(lab_kinematics<S>(s_))),
+        ctl_(Kin(lab_kinematics<S, N>(s_))),
         runtime_(ctl_,
                  faults ? typename Runtime::Devices{faulty_.master, faulty_.ft, faulty_.amps, &faulty_.bus}
                         : typename Runtime::Devices{master_, ft_, amps_, nullptr},
                  limits(s_), options(s_)) {
+    if (s_.joint_count() != N) {
+      error_ = "the arm has " + std::to_string(s_.joint_count()) + " joints, this laboratory " + std::to_string(N);
+      return;
+    }
     error_ = plant_.load(s_);
     if (!error_.empty()) return;
     if (ctl_.configure(params(s_)) != ConfigStatus::kOk) {
@@ -82,11 +88,13 @@ class Lab6 {
 
  private:
   static typename Controller::Params params(const Scenario6& s) {
-    return config::controller_params<typename Controller::Params, 6, 6>(board_config_of(s));
+    if (s.joint_count() != N) return {};  // refused in the constructor
+    return config::controller_params<typename Controller::Params, 6, N>(board_config_of(s));
   }
 
   static typename Sup::Limits limits(const Scenario6& s) {
-    return config::supervisor_limits<typename Sup::Limits, 6, 6>(board_config_of(s));
+    if (s.joint_count() != N) return {};  // refused in the constructor
+    return config::supervisor_limits<typename Sup::Limits, 6, N>(board_config_of(s));
   }
 
   static hal::RuntimeOptions options(const Scenario6& s) {
@@ -103,8 +111,8 @@ class Lab6 {
   ArmPlant6 plant_;
   SimMaster6<S> master_;
   SimForceTorque6<S> ft_;
-  SimServoAmps6<S> amps_;
-  hal::FaultDecorators<S, 6, 6> faulty_;
+  SimServoAmps6<S, N> amps_;
+  hal::FaultDecorators<S, 6, N> faulty_;
   Controller ctl_;
   Runtime runtime_;
   std::string error_;

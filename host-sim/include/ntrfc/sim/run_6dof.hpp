@@ -14,6 +14,7 @@
 namespace ntrfc::sim {
 
 using Sample6 = std::array<double, 6>;
+using JointSample = std::vector<double>;  ///< one per joint of the arm (6 or 7)
 
 /// One sample per control tick, taken after the tick.
 struct Trace6 {
@@ -21,7 +22,7 @@ struct Trace6 {
   std::vector<Sample6> xdot_C;    ///< operator command in {M} (m/s, rad/s)
   std::vector<Sample6> F_M;       ///< the controller's wrench in {M} (N, N m)
   std::vector<Sample6> x_T0;      ///< peg-tip displacement (m) and axis turn (rad) in the start tool frame
-  std::vector<Sample6> theta_C, theta_A;
+  std::vector<JointSample> theta_C, theta_A;
   std::vector<double> sigma_min, depth_m;
   std::vector<std::array<double, 3>> reflection_N;  ///< the force sent to the master
 };
@@ -50,7 +51,9 @@ struct Summary6 {
   double max_rate_step_rad_s = 0;   ///< largest tick-to-tick change of any commanded joint rate
   double min_sigma = 0;
   double min_q5_abs_rad = 0;        ///< closest approach of joint 5 to its singular 0
-  Sample6 q_final_rad{};
+  double min_limit_distance_rad = 0;  ///< closest approach of any joint to either of its limits
+  int joints = 6;                   ///< the arm's joints
+  JointSample q_final_rad;
   bool any_nan = false;
   int held_ticks = 0;
   bool amp_fault = false;

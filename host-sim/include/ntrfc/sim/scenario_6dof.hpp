@@ -30,6 +30,7 @@ inline constexpr double kNewtonPerLbf = 4.4482216152605;
 
 using Arr3 = std::array<double, 3>;
 using Arr6 = std::array<double, 6>;
+using JointValues = std::vector<double>;  ///< one per joint of the arm
 
 inline Arr3 nan3() {
   const double n = std::numeric_limits<double>::quiet_NaN();
@@ -60,11 +61,12 @@ struct Scenario6 {
   std::string urdf;                    ///< relative to the scenario's folder
   std::string base_link = "base_link", tip_link, sensor_link, control_link;
   std::shared_ptr<const ArmDescription> urdf_arm;  ///< loaded while the file is read
-  Arr6 start_q_rad = nan6();           ///< file: start_q_deg
-  Arr6 armature_kgm2 = nan6();         ///< reflected rotor inertia J_m G^2
-  Arr6 joint_damping_Nms = nan6();     ///< viscous friction B G^2
-  Arr6 joint_friction_Nm = nan6();     ///< Coulomb friction, MuJoCo frictionloss
-  Arr6 link_radius_m = nan6();         ///< the links' capsules (their masses are the arm's); an arm from URDF: 0.04 m
+  // One value per joint (6, or 7 for a 7-joint arm from URDF); empty or NaN: the arm's.
+  JointValues start_q_rad;             ///< file: start_q_deg
+  JointValues armature_kgm2;           ///< reflected rotor inertia J_m G^2
+  JointValues joint_damping_Nms;       ///< viscous friction B G^2
+  JointValues joint_friction_Nm;       ///< Coulomb friction, MuJoCo frictionloss
+  JointValues link_radius_m;           ///< the links' capsules (their masses are the arm's); an arm from URDF: 0.04 m
 
   // [tool] the L-shaped holder on the sensor, and the peg on its spring; NaN: the arm's tool
   Arr3 tool_xyz_m = nan3();            ///< tool point (peg tip centre) in the flange frame
@@ -88,11 +90,11 @@ struct Scenario6 {
   double bandwidth_hz = 20;           ///< CSP position loop
   double damping_ratio = 1.0;
   double integral_ratio = 0.1;      ///< the CSP loop's integral gain ki = kp w integral_ratio (holds gravity)
-  Arr6 velocity_limit_rad_s = nan6();  ///< file: velocity_limit_deg_s; the arm's joint rate limits
-  Arr6 torque_limit_Nm = nan6();       ///< estimates (docs/sim-6dof.md)
+  JointValues velocity_limit_rad_s;    ///< file: velocity_limit_deg_s; the arm's joint rate limits
+  JointValues torque_limit_Nm;         ///< estimates (docs/sim-6dof.md)
   double following_error_rad = 0.05;  ///< file: following_error_deg
-  Arr6 kP_Nm_per_rad = nan6();         ///< the firmware's PD (torque mode)
-  Arr6 kD_Nms_per_rad = nan6();
+  JointValues kP_Nm_per_rad;           ///< the firmware's PD (torque mode)
+  JointValues kD_Nms_per_rad;
 
   // [ntrfc]
   Arr3 K_F_lin_m_per_Ns{};            ///< file: K_F_lin_in_per_lbf_s
@@ -110,6 +112,8 @@ struct Scenario6 {
   double fma_tau_d_s = 0.01;
   double fma_damping_cap = 0.0;
   double sigma_threshold = 0.04, lambda_max = 0.04;
+  // a 7-joint arm: the null-space push away from the joint limits (resolved_rate.hpp; 0: off)
+  double null_space_gain = 0, null_space_zone_rad = 0.5, null_space_margin_rad = 0.1;
   bool payload_compensation = true;
 
   // [operator] per-axis rate profiles in {M}: 0 until start, ramp, hold for hold_s (0: to the end), ramp down
@@ -152,6 +156,8 @@ struct Scenario6 {
   int overruns_in_row = 3;
 
   double dt_s() const { return 1.0 / control_rate_hz; }
+  /// The arm's moving joints: 6, or 7.
+  int joint_count() const { return arm_description().dof; }
   /// The arm: one of the registry's 6-dof arms, or the one loaded from arm.urdf.
   const ArmDescription& arm_description() const;
   /// The arm's own values in every field the file left at NaN.
