@@ -69,5 +69,6 @@ DeviceFilters master_filters(const BoardConfig& c) {
 
 template class CanBoard<Controller1P>;
 template class CanBoard<ControllerArm>;
+template class CanBoard<ControllerArm7>;
 
 }  // namespace ntrfc::board

@@ -7,9 +7,9 @@ namespace ntrfc::sim {
 config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig& layout, std::string& error) {
   config::BoardConfig c = board_config_of(s);
   error.clear();
-  if (static_cast<int>(layout.joints.size()) != 6) {
-    error = layout.source + ": board.model: a layout for the 6-dof laboratory needs six joints (\"" + layout.model_name() + "\" has " +
-            std::to_string(layout.joints.size()) + ")";
+  if (static_cast<int>(layout.joints.size()) != s.joint_count()) {
+    error = layout.source + ": board.model: the laboratory's arm has " + std::to_string(s.joint_count()) + " joints, the layout (\"" +
+            layout.model_name() + "\") " + std::to_string(layout.joints.size());
     return c;
   }
   if (std::fabs(layout.control_rate_hz - s.control_rate_hz) > 1e-9 * s.control_rate_hz) {
@@ -20,7 +20,7 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   }
   c.source = s.source + " on " + layout.source;
   c.buses = layout.buses;
-  for (std::size_t j = 0; j < 6; ++j) {
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
     c.joints[j].bus = layout.joints[j].bus;
     c.joints[j].node = layout.joints[j].node;
     // The drives' position scaling is the board's hardware (the arm's unless the layout says).

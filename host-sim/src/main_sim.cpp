@@ -11,6 +11,7 @@
 // stop), 1 if no frame arrives for --idle-timeout seconds (default 10), 2 for bad input.
 #include <poll.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <csignal>
@@ -64,9 +65,9 @@ int run_arm(const ntrfc::config::BoardConfig& cfg, const std::string& scenario_p
     std::fprintf(stderr, "ntrfc-sim: %s\n", sl.error.c_str());
     return 2;
   }
-  if (std::string(sl.scenario.arm_description().name) != cfg.model_name()) {
+  if (std::string(sl.scenario.arm_description().name) != cfg.arm().name) {  // a URDF's robot name for model = "urdf"
     std::fprintf(stderr, "ntrfc-sim: %s: arm.model: \"%s\", the board runs \"%s\" (%s)\n", scenario_path.c_str(),
-                 sl.scenario.arm_description().name, cfg.model_name(), cfg.source.c_str());
+                 sl.scenario.arm_description().name, cfg.arm().name, cfg.source.c_str());
     return 2;
   }
   if (std::fabs(sl.scenario.control_rate_hz - cfg.control_rate_hz) > 1e-9 * cfg.control_rate_hz) {
@@ -75,10 +76,11 @@ int run_arm(const ntrfc::config::BoardConfig& cfg, const std::string& scenario_p
     return 2;
   }
   auto iface_of = [&](int bus) { return iface.empty() ? cfg.buses[static_cast<std::size_t>(bus)].interface : iface; };
-  std::array<hal::SocketCanBus, 6> drive_bus;
+  std::array<hal::SocketCanBus, kMaxArmJoints> drive_bus;
   hal::SocketCanBus ft_bus, master_bus;
   std::vector<hal::SocketCanBus*> all;
-  for (int j = 0; j < 6; ++j) {
+  const int n = std::min(static_cast<int>(cfg.joints.size()), kMaxArmJoints);  // the station refuses a mismatch with the arm
+  for (int j = 0; j < n; ++j) {
     hal::SocketCanBus& b = drive_bus[static_cast<std::size_t>(j)];
     const std::string err = b.open(iface_of(cfg.joint_bus(j)), 1 << 20);
     if (!err.empty()) {
@@ -104,7 +106,7 @@ int run_arm(const ntrfc::config::BoardConfig& cfg, const std::string& scenario_p
   ft_bus.set_filters(ft_f, 1);
   master_bus.set_filters(master_f, 1);
   sim::Station6::Buses sb;
-  for (std::size_t j = 0; j < 6; ++j) sb.drive[j] = &drive_bus[j];
+  for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) sb.drive[j] = &drive_bus[j];
   sb.ft = &ft_bus;
   sb.master = &master_bus;
   sim::Station6 station(cfg, sl.scenario, sb);
@@ -113,7 +115,7 @@ int run_arm(const ntrfc::config::BoardConfig& cfg, const std::string& scenario_p
     return 2;
   }
   std::fprintf(stderr, "ntrfc-sim: 6-dof laboratory (%s, %s): drives on", scenario_path.c_str(), sl.scenario.arm_description().name);
-  for (int j = 0; j < 6; ++j) std::fprintf(stderr, " %u:%s", cfg.joints[static_cast<std::size_t>(j)].node, iface_of(cfg.joint_bus(j)).c_str());
+  for (int j = 0; j < n; ++j) std::fprintf(stderr, " %u:%s", cfg.joints[static_cast<std::size_t>(j)].node, iface_of(cfg.joint_bus(j)).c_str());
   std::fprintf(stderr, ", F/T on %s, station on %s\n", iface_of(cfg.ft_bus_index()).c_str(), iface_of(cfg.master_bus_index()).c_str());
   const int rc = serve(station, all, idle_timeout_s);
   sim::ArmPlant6& p = station.plant();

@@ -10,9 +10,10 @@ Summary6 run_6dof_can(const Scenario6& s, const config::BoardConfig& layout, Tra
     sum.error = "run.scalar: the board over CAN runs in double (the in-process laboratory runs float)";
     return sum;
   }
-  if (s.joint_count() != 6) {
-    Summary6 sum;
-    sum.error = "arm: the board over CAN drives 6-joint arms so far (this arm has " + std::to_string(s.joint_count()) + ")";
+  if (s.joint_count() == 7) {
+    CanLab7 lab(s, layout);
+    Summary6 sum = detail::run_lab(lab, s, trace);
+    sum.bring_up_ticks = static_cast<int>(lab.bring_up_ticks());
     return sum;
   }
   CanLab6 lab(s, layout);

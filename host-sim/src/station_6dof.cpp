@@ -30,8 +30,11 @@ Station6::Station6(const config::BoardConfig& board, const Scenario6& scenario, 
       master_(s_),
       ft_(*buses.ft, board.ft_base_id, station6_ft_calibration(s_)) {
   error_ = plant_.load(s_);
-  for (std::size_t j = 0; j < 6; ++j) {
-    drives_[j] = std::make_unique<Cia402DriveEmulator>(*buses.drive[j], board_.joints.at(j).node);
+  const std::size_t n = static_cast<std::size_t>(s_.joint_count());
+  if (error_.empty() && board_.joints.size() != n)
+    error_ = "the board config has " + std::to_string(board_.joints.size()) + " joints, the arm " + std::to_string(n);
+  for (std::size_t j = 0; j < n && j < board_.joints.size(); ++j) {
+    drives_.push_back(std::make_unique<Cia402DriveEmulator>(*buses.drive[j], board_.joints.at(j).node));
     drives_[j]->set_ideal_tracking(false);  // the plant owns the position
     counts_per_rad_[j] = board_.joints[j].counts_per_unit();
     zero_counts_[j] = board_.joints[j].zero_counts;
@@ -42,8 +45,8 @@ Station6::Station6(const config::BoardConfig& board, const Scenario6& scenario, 
 }
 
 void Station6::report_positions() {
-  const Q6 q = plant_.q();
-  for (std::size_t j = 0; j < 6; ++j)
+  const QArm q = plant_.q();
+  for (std::size_t j = 0; j < drives_.size(); ++j)
     drives_[j]->set_position_counts(zero_counts_[j] + static_cast<std::int32_t>(std::lround(q(static_cast<int>(j)) * counts_per_rad_[j])));
 }
 
@@ -98,8 +101,8 @@ void Station6::on_sync() {
       if (!any_fault) plant_.clear_fault();
     }
     if (all_enabled && !quick_stopped_) {
-      Q6 target;
-      for (std::size_t j = 0; j < 6; ++j)
+      QArm target(static_cast<int>(drives_.size()));
+      for (std::size_t j = 0; j < drives_.size(); ++j)
         target(static_cast<int>(j)) = static_cast<double>(drives_[j]->target_counts() - zero_counts_[j]) / counts_per_rad_[j];
       plant_.command_position(target);
     }

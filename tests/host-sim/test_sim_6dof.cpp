@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -372,7 +373,12 @@ TEST(Sim6Urdf, GeneratedLabEqualsMujocosOwnUrdfImport) {
 // the forces stay within the Panda's 12 N m wrist drives), in double and in float: every axis
 // within 3% of v_C/K_F, no hold, the corner touched.
 TEST(Sim7Panda, CornerSteadyForcesAreRateOverKF) {
-  for (const char* scalar : {"double", "float"}) {
+#ifdef NTRFC_SANITIZE
+  const std::vector<const char*> scalars = {"double"};  // the float run: the plain build (figures, not memory)
+#else
+  const std::vector<const char*> scalars = {"double", "float"};
+#endif
+  for (const char* scalar : scalars) {
     const Scenario6 s = load("7dof_corner_panda.toml", {std::string("run.scalar=\"") + scalar + "\""});
     ASSERT_EQ(s.joint_count(), 7);
     const Summary6 r = run_6dof(s);
@@ -443,6 +449,9 @@ TurnTracking turn_tracking(const Scenario6& s, const Trace6& t) {
 // rad) and the tool turns as commanded; without it joint 7 stops on its limit and the turn falls
 // short by more than half a radian.
 TEST(Sim7Panda, NullSpaceKeepsTheJointsOffTheirLimitsWhileTheToolTurns) {
+#ifdef NTRFC_SANITIZE
+  GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the 7-joint lab in the corner)";
+#endif
   const Scenario6 s = load("7dof_free_panda.toml");
   Trace6 with_trace, without_trace;
   const Summary6 with = run_6dof(s, &with_trace);

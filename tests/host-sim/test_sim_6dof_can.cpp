@@ -267,10 +267,49 @@ TEST(BoardUrdf, RefusalsNameTheFileAndTheElement) {
   }
 }
 
-// The 7-joint laboratory runs in-process (test_sim_6dof's Sim7Panda); the board over CAN refuses
-// a 7-joint arm in one line.
-TEST(Sim6OverCan, ASevenJointArmIsRefusedInOneLine) {
-  const Summary6 r = run_6dof_can(scenario("7dof_corner_panda.toml"), layout("merlin_3bus.toml"));
-  EXPECT_NE(r.error.find("the board over CAN drives 6-joint arms so far (this arm has 7)"), std::string::npos) << r.error;
-  EXPECT_EQ(r.ticks, 0);
+// A 7-joint arm on the board (issue 14): panda_urdf.toml loads the Panda from its URDF with seven
+// drives on four buses, each at or below 80%; ntrfc-board's BoardArm7 (the same CanBoard, seven
+// CiA 402 drives, the null space on) runs the corner through CAN against the MuJoCo Panda behind
+// seven drive emulators: the in-process laboratory's forces within 2%, v/K_F within 3%.
+TEST(BoardUrdf, ThePandaFromItsUrdfRunsTheCornerThroughCanOnSevenDrives) {
+  const config::BoardConfig cfg = layout("panda_urdf.toml");
+  ASSERT_EQ(cfg.joint_count(), 7);
+  ASSERT_TRUE(cfg.urdf_arm);
+  EXPECT_EQ(cfg.null_space_gain, 0.5);
+  for (std::size_t j = 0; j < 7; ++j) {
+    EXPECT_EQ(cfg.joints[j].min, cfg.urdf_arm->chain.joints[j].lower) << j;
+    EXPECT_EQ(cfg.joints[j].max, cfg.urdf_arm->chain.joints[j].upper) << j;
+    EXPECT_EQ(cfg.joints[j].max_rate, cfg.urdf_arm->chain.joints[j].max_rate) << j;
+  }
+  EXPECT_EQ(cfg.joints[6].max_rate, 2.61);  // the Panda's wrist rate
+  for (const config::BusLoad& l : config::bus_loads(cfg)) {
+    EXPECT_LE(l.load, config::kMaxBusLoad) << l.summary();
+    std::printf("panda_urdf.toml: %s\n", l.summary().c_str());
+  }
+#ifndef NTRFC_SANITIZE  // figures, not memory: the plain build runs them
+  const Scenario6 s = scenario("7dof_corner_panda.toml");
+  const Summary6 ip = run_6dof(s), can = run_6dof_can(s, cfg);
+  ASSERT_EQ(can.error, "");
+  EXPECT_TRUE(can.ok) << can.supervisor_reason;
+  EXPECT_EQ(can.joints, 7);
+  EXPECT_EQ(can.ticks, ip.ticks);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LT(rel(can.F_ss_N[k], ip.F_ss_N[k]), 0.02) << "axis " << k;
+    EXPECT_LT(rel(can.F_ss_N[k], ip.F_theory_N[k]), 0.03) << "axis " << k;
+  }
+  std::printf("Panda corner through CAN (7 drives, 4 buses): F_ss {%.3f, %.3f, %.3f} lbf (in-process {%.3f, %.3f, %.3f}, v/K_F "
+              "{%.3f, %.3f, %.3f}), %d bring-up ticks\n",
+              can.F_ss_N[0] / kNewtonPerLbf, can.F_ss_N[1] / kNewtonPerLbf, can.F_ss_N[2] / kNewtonPerLbf, ip.F_ss_N[0] / kNewtonPerLbf,
+              ip.F_ss_N[1] / kNewtonPerLbf, ip.F_ss_N[2] / kNewtonPerLbf, ip.F_theory_N[0] / kNewtonPerLbf,
+              ip.F_theory_N[1] / kNewtonPerLbf, ip.F_theory_N[2] / kNewtonPerLbf, can.bring_up_ticks);
+#endif
+}
+
+// A layout whose joint count is not the arm's is refused in one line, either way round.
+TEST(BoardUrdf, ALayoutForAnotherJointCountIsRefused) {
+  const Summary6 a = run_6dof_can(scenario("7dof_corner_panda.toml"), layout("merlin_3bus.toml"));
+  EXPECT_NE(a.error.find("board.model: the laboratory's arm has 7 joints, the layout (\"merlin_mr6500\") 6"), std::string::npos) << a.error;
+  const Summary6 b = run_6dof_can(scenario("6dof_corner.toml"), layout("panda_urdf.toml"));
+  EXPECT_NE(b.error.find("board.model: the laboratory's arm has 6 joints, the layout (\"urdf\") 7"), std::string::npos) << b.error;
+  EXPECT_EQ(a.ticks + b.ticks, 0);
 }

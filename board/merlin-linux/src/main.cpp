@@ -25,6 +25,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -297,16 +298,16 @@ int main(int argc, char** argv) {
 
   std::fprintf(stderr, "ntrfc-board: %s: %s on %zu bus%s at %g Hz (%s)\n", cfg.source.c_str(), cfg.model_name(), cfg.buses.size(),
                cfg.buses.size() == 1 ? "" : "es", cfg.control_rate_hz, fifo ? "SCHED_FIFO" : "SCHED_OTHER");
-  if (cfg.joint_count() == 1) {
-    board::Board1P::Buses buses;
+  // The board for the model's joints: the 1P device, a 6-joint arm or a 7-joint one.
+  auto run = [&](auto* board_type) {
+    using Board = std::remove_pointer_t<decltype(board_type)>;
+    typename Board::Buses buses;
     buses.amps = amps_dev;
     buses.ft = ft_dev;
     buses.master = master_dev;
-    return run_board<board::Board1P>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
-  }
-  board::BoardArm::Buses buses;
-  buses.amps = amps_dev;
-  buses.ft = ft_dev;
-  buses.master = master_dev;
-  return run_board<board::BoardArm>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
+    return run_board<Board>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
+  };
+  if (cfg.joint_count() == 1) return run(static_cast<board::Board1P*>(nullptr));
+  if (cfg.joint_count() == 7) return run(static_cast<board::BoardArm7*>(nullptr));
+  return run(static_cast<board::BoardArm*>(nullptr));
 }

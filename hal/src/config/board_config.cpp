@@ -77,8 +77,8 @@ std::string load_urdf_model(const std::string& config_path, const char* sec, con
 
 std::string load_board_urdf(BoardConfig& c) {
   if (!is_urdf_model(c.model)) return "";
-  return load_urdf_model(c.source, "board", c.urdf, c.base_link, c.tip_link, c.sensor_link, c.control_link, 6,
-                         "the board drives 6-joint arms so far", c.urdf_arm);
+  return load_urdf_model(c.source, "board", c.urdf, c.base_link, c.tip_link, c.sensor_link, c.control_link, 7,
+                         "the board drives 6 or 7", c.urdf_arm);
 }
 
 int BoardConfig::bus_index(const std::string& name) const {

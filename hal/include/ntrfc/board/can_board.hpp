@@ -5,8 +5,8 @@
 //
 //   CanBoard<1P controller>    the paper's 1P device: one prismatic joint, one axis of the sensor
 //                              and of the master (Board1P)
-//   CanBoard<arm controller>   an arm (merlin_mr6500, puma560): six joints, the full wrench and
-//                              twist (BoardArm)
+//   CanBoard<arm controller>   an arm (merlin_mr6500, puma560, or one from its URDF): six joints,
+//                              the full wrench and twist (BoardArm), or seven (BoardArm7)
 //
 // Platform-independent: it sees CanBus endpoints (one SocketCAN socket each on the board,
 // VirtualCanBus endpoints in tests), so the same object runs against hardware, against the
@@ -244,11 +244,15 @@ class CanBoard {
 /// The paper's 1P device.
 using Controller1P = NtrfcController<double, IdentityKinematics<double, 1>>;
 using Board1P = CanBoard<Controller1P>;
-/// A 6-joint arm of the registry.
+/// A 6-joint arm (of the registry, or from its URDF).
 using ControllerArm = NtrfcController<double, SerialChainKinematics<double, 6>>;
 using BoardArm = CanBoard<ControllerArm>;
+/// A 7-joint arm from its URDF (the null space in the resolved rate: [ntrfc] null_space_*).
+using ControllerArm7 = NtrfcController<double, SerialChainKinematics<double, 7>>;
+using BoardArm7 = CanBoard<ControllerArm7>;
 
 extern template class CanBoard<Controller1P>;
 extern template class CanBoard<ControllerArm>;
+extern template class CanBoard<ControllerArm7>;
 
 }  // namespace ntrfc::board

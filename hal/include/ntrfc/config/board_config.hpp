@@ -181,7 +181,7 @@ std::string load_urdf_model(const std::string& config_path, const char* sec, con
                             const std::string& control_link, int max_dof, const char* what_runs_it,
                             std::shared_ptr<const ArmDescription>& out);
 
-/// board.model = "urdf": the arm into `urdf_arm` (load_urdf_model; the board drives 6 joints).
+/// board.model = "urdf": the arm into `urdf_arm` (load_urdf_model; the board drives 6 or 7 joints).
 std::string load_board_urdf(BoardConfig& c);
 
 struct BoardConfigLoad {

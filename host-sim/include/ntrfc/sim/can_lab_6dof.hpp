@@ -1,4 +1,4 @@
-// The 6-dof laboratory through CAN: ntrfc-board's BoardArm (the CiA 402 masters, the ATI driver,
+// The 6-dof laboratory through CAN: ntrfc-board's BoardArm or BoardArm7 (the CiA 402 masters, the ATI driver,
 // the master link and the one board runtime) against Station6 (the MuJoCo arm behind six drive
 // emulators, the F/T emulator, the operator's station) on in-process virtual buses, one per
 // [[bus]] of a board layout, each device on its own filtered endpoint of the bus it names, in
@@ -33,10 +33,13 @@ namespace ntrfc::sim {
 /// layout's rate is not the scenario's, a bus above 80%).
 config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig& layout, std::string& error);
 
-class CanLab6 {
+/// BoardT: ntrfc-board's board for the arm's joints (BoardArm: 6, BoardArm7: 7).
+template <class BoardT>
+class CanLab {
  public:
   using Bus = hal::VirtualCanBus<1024, 8, 32>;
-  using Board = board::BoardArm;
+  using Board = BoardT;
+  static constexpr int kJoints = Board::kJoints;
   static constexpr int kMaxBringUpTicks = 20000;
 
   /// Fault injection at bring-up: the drive of `node` refuses SDO writes to `index` (an abort).
@@ -48,29 +51,33 @@ class CanLab6 {
   /// Called for each of the layout's buses before the bring-up (e.g. to set a capture tap).
   using PrepareBus = std::function<void(int bus, Bus& b)>;
 
-  CanLab6(const Scenario6& s, const config::BoardConfig& layout, const hal::FaultSwitches* faults = nullptr,
+  CanLab(const Scenario6& s, const config::BoardConfig& layout, const hal::FaultSwitches* faults = nullptr,
           const RejectAtBringUp* reject = nullptr, const PrepareBus& prepare = nullptr)
       : s_(s), faults_(faults) {
     cfg_ = can_lab_config(s, layout, error_);
     if (!error_.empty()) return;
+    if (s.joint_count() != kJoints) {
+      error_ = "arm: " + std::to_string(s.joint_count()) + " joints, this board drives " + std::to_string(kJoints);
+      return;
+    }
     auto on = [&](int b) -> Bus& { return buses_[static_cast<std::size_t>(b)]; };
-    auto set = [](Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
-    Board::Buses bb;
+    auto set = [](typename Bus::Endpoint& e, const board::DeviceFilters& d) { e.set_filters(d.f.data(), d.n); };
+    typename Board::Buses bb;
     Station6::Buses sb;
     for (int b = 0; b < static_cast<int>(cfg_.buses.size()); ++b) {
       bool drives = false;
-      for (int j = 0; j < 6; ++j) drives = drives || cfg_.joint_bus(j) == b;
+      for (int j = 0; j < kJoints; ++j) drives = drives || cfg_.joint_bus(j) == b;
       if (!drives) continue;
       on(b).attach(amps_[static_cast<std::size_t>(b)]);
       set(amps_[static_cast<std::size_t>(b)], board::amp_filters(cfg_, b));
       bb.amps[static_cast<std::size_t>(b)] = &amps_[static_cast<std::size_t>(b)];
     }
-    for (int j = 0; j < 6; ++j) {
+    for (int j = 0; j < kJoints; ++j) {
       on(cfg_.joint_bus(j)).attach(s_drive_[static_cast<std::size_t>(j)]);
       sb.drive[static_cast<std::size_t>(j)] = &s_drive_[static_cast<std::size_t>(j)];
     }
-    for (Bus::Endpoint* e : {&b_ft_, &s_ft_}) on(cfg_.ft_bus_index()).attach(*e);
-    for (Bus::Endpoint* e : {&b_master_, &s_master_}) on(cfg_.master_bus_index()).attach(*e);
+    for (typename Bus::Endpoint* e : {&b_ft_, &s_ft_}) on(cfg_.ft_bus_index()).attach(*e);
+    for (typename Bus::Endpoint* e : {&b_master_, &s_master_}) on(cfg_.master_bus_index()).attach(*e);
     set(b_ft_, board::ft_filters(cfg_));
     set(b_master_, board::master_filters(cfg_));
     bb.ft = &b_ft_;
@@ -85,7 +92,7 @@ class CanLab6 {
     if (prepare)
       for (int b = 0; b < static_cast<int>(cfg_.buses.size()); ++b) prepare(b, on(b));
     if (reject)
-      for (int j = 0; j < 6; ++j)
+      for (int j = 0; j < kJoints; ++j)
         if (cfg_.joints[static_cast<std::size_t>(j)].node == reject->node) station_->drive(j).reject(reject->index);
     board_ = std::make_unique<Board>(cfg_, bb, clock_, faults);
     // Bring-up and enabling over the buses (NMT, boot-ups, SDO configuration, the F/T calibration,
@@ -136,13 +143,17 @@ class CanLab6 {
   config::BoardConfig cfg_;
   std::string error_;
   std::array<Bus, board::kMaxBuses> buses_;
-  std::array<Bus::Endpoint, board::kMaxBuses> amps_;
-  std::array<Bus::Endpoint, 6> s_drive_;
-  Bus::Endpoint b_ft_, b_master_, s_ft_, s_master_;
+  std::array<typename Bus::Endpoint, board::kMaxBuses> amps_;
+  std::array<typename Bus::Endpoint, kJoints> s_drive_;
+  typename Bus::Endpoint b_ft_, b_master_, s_ft_, s_master_;
   hal::ManualClock clock_;
   std::unique_ptr<Station6> station_;
   std::unique_ptr<Board> board_;
   std::uint64_t bring_up_ticks_ = 0;
 };
+
+/// The 6-joint arms' laboratory through CAN, and the 7-joint arms'.
+using CanLab6 = CanLab<board::BoardArm>;
+using CanLab7 = CanLab<board::BoardArm7>;
 
 }  // namespace ntrfc::sim

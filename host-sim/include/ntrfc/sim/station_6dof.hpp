@@ -1,5 +1,5 @@
-// The 6-dof laboratory behind CAN buses: the MuJoCo arm (ArmPlant6) behind six CiA 402 drive
-// emulators in CSP, the ATI F/T emulator on MuJoCo's wrist sensor, and the operator's station
+// The 6-dof laboratory behind CAN buses: the MuJoCo arm (ArmPlant6) behind a CiA 402 drive
+// emulator per joint (six, or seven for a 7-joint arm) in CSP, the ATI F/T emulator on MuJoCo's wrist sensor, and the operator's station
 // (SimMaster6: the scripted twist or the PHANToM-like master, with force reflection and the
 // CONTROL frames), each device on the endpoint of the bus the board config names. ntrfc-board's
 // BoardArm runs against it exactly as against the arm.
@@ -8,7 +8,7 @@
 // laboratory one control period, whatever the wall clock does. At each SYNC every drive reports
 // the joint position sampled at that instant (TPDO1), then the plant's CSP amplifiers take the
 // targets the drives received and the physics runs over the period. The physics starts at the
-// first SYNC at which all six drives are operation enabled (until then the arm rests at its start
+// first SYNC at which every drive is operation enabled (until then the arm rests at its start
 // pose, held by its amplifiers), and the operator's script starts with it.
 //
 // A drive in quick stop holds the plant's joints where the quick stop found them (ArmPlant6's
@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/hal/can/bus.hpp"
@@ -38,7 +39,7 @@ hal::ati::Calibration station6_ft_calibration(const Scenario6& s);
 class Station6 {
  public:
   struct Buses {
-    std::array<hal::CanBus*, 6> drive{};  ///< drive j's endpoint on its bus
+    std::array<hal::CanBus*, kMaxArmJoints> drive{};  ///< drive j's endpoint on its bus (one per joint)
     hal::CanBus* ft = nullptr;
     hal::CanBus* master = nullptr;
   };
@@ -87,10 +88,10 @@ class Station6 {
   std::string error_;
   ArmPlant6 plant_;
   SimMaster6<double> master_;
-  std::array<std::unique_ptr<Cia402DriveEmulator>, 6> drives_;
+  std::vector<std::unique_ptr<Cia402DriveEmulator>> drives_;  ///< one per joint
   AtiFtEmulator ft_;
-  std::array<double, 6> counts_per_rad_{};
-  std::array<std::int32_t, 6> zero_counts_{};
+  std::array<double, kMaxArmJoints> counts_per_rad_{};
+  std::array<std::int32_t, kMaxArmJoints> zero_counts_{};
   std::uint64_t syncs_seen_ = 0, periods_ = 0, commands_ = 0, reflections_ = 0;
   bool started_ = false, quick_stopped_ = false, fault_sent_ = false;
   bool master_silent_ = false, estop_ = false, reset_pending_ = false, control_silent_ = false;
