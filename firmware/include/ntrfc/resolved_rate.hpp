@@ -4,7 +4,8 @@
 //   sigma_min estimated by inverse iteration (fixed count, warm-started tick to tick):
 //     N = 6: on J^T J through the LU of J (Gaussian elimination with partial pivoting), so the
 //            regular-workspace solve reuses the same factorisation;
-//     N > 6: on G = J J^T through its Cholesky factor (with a tiny floor).
+//     N > 6: on G = J J^T through its Cholesky factor (G + a tiny floor where G is singular),
+//            which the undamped solve reuses.
 //   lambda^2 = 0                                         if sigma_min >= eps
 //            = (1 - (sigma_min / eps)^2) lambda_max^2     otherwise          (continuous at eps)
 //   N = 6, lambda = 0: thetadot = J^-1 xdot from the LU (Gaussian elimination, as the paper)
@@ -25,8 +26,8 @@
 // task moves faster than `gate` the push is whole. g is continuous in f.
 //
 // Fixed work per call: one factorisation, `kInverseIterations` solve pairs, one power-iteration
-// step for sigma_max (telemetry), and in the singular neighbourhood (N > 6: always) one 6x6
-// Cholesky more; J J^T is formed once a call. The
+// step for sigma_max (telemetry), and in the singular neighbourhood one 6x6 Cholesky more (N > 6:
+// two where G itself is not positive definite); J J^T is formed once a call. The
 // first call after reset() iterates `kInitialIterations` times, to converge from a cold start.
 #pragma once
 
@@ -106,9 +107,11 @@ class ResolvedRate {
       thetadot = J.transpose() * llt.solve(xdot);
     } else {
       // G = J J^T as estimate_singular_values() formed it this call (a fixed Cholesky: Eigen's
-      // LLT computes an L1 norm besides).
-      FixedCholesky<Scalar, 6> llt;
-      if (!llt.factor(G_ + lambda2 * Mat6::Identity())) return false;  // not positive definite: no rate
+      // LLT computes an L1 norm besides). Undamped, G's own factor from the estimate is the one.
+      FixedCholesky<Scalar, 6> damped;
+      const bool reuse = lambda2 == Scalar(0) && g_factored_;
+      if (!reuse && !damped.factor(G_ + lambda2 * Mat6::Identity())) return false;  // not positive definite: no rate
+      const FixedCholesky<Scalar, 6>& llt = reuse ? g_chol_ : damped;
       thetadot = J.transpose() * llt.solve(xdot);
       if (null_rate) {
         Scalar f = Scalar(0);  // the task's speed: its fastest joint, as a fraction of its limit
@@ -151,13 +154,16 @@ class ResolvedRate {
       if (finite) v_min_ = v;
       smin = finite ? (J * v_min_).norm() : Scalar(0);  // ||J v|| >= sigma_min
     } else {
-      // Inverse iteration on G = J J^T through its Cholesky factor; a floor keeps it positive
-      // definite at an exact singularity. G is kept for the solve.
+      // Inverse iteration on G = J J^T through its Cholesky factor (kept for an undamped solve);
+      // where G is not positive definite (an exact singularity) through G + mu I, a floor.
       G_ = J * J.transpose();
       const Mat6& G = G_;
-      const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
-      FixedCholesky<Scalar, 6> llt;
-      llt.factor(G + mu * Mat6::Identity());
+      g_factored_ = g_chol_.factor(G);
+      if (!g_factored_) {
+        const Scalar mu = p_.sigma_threshold * p_.sigma_threshold * Scalar(1e-4);
+        g_chol_.factor(G + mu * Mat6::Identity());
+      }
+      const FixedCholesky<Scalar, 6>& llt = g_chol_;
       V6 v = u_min_;
       for (int k = 0; k < iterations; ++k) {
         const V6 y = llt.solve(v);
@@ -180,13 +186,18 @@ class ResolvedRate {
       }
       smax = (J * v_max_).norm();
     } else {
+      // |G u| for the unit u of the last step: <= lambda_max(G), and no less than u's Rayleigh
+      // quotient (one 6x6 product fewer than forming that).
+      Scalar l = Scalar(0);
       for (int k = 0; k < (warm_ ? 1 : kInitialIterations); ++k) {
         const V6 w = G_ * u_max_;
         const Scalar wn = w.norm();
-        if (wn > Scalar(0) && is_finite(wn)) u_max_ = w / wn;
+        if (wn > Scalar(0) && is_finite(wn)) {
+          u_max_ = w / wn;
+          l = wn;
+        }
       }
-      const Scalar l = u_max_.dot(G_ * u_max_);  // Rayleigh quotient <= lambda_max(G)
-      smax = scalar_sqrt(l > Scalar(0) ? l : Scalar(0));
+      smax = scalar_sqrt(l);
     }
     warm_ = true;
     tel_.sigma_min = smin;
@@ -203,6 +214,8 @@ class ResolvedRate {
   V6 u_max_ = u_min_;
   struct None {};
   std::conditional_t<(N > 6), Mat6, None> G_{};  ///< N > 6: J J^T of this call
+  std::conditional_t<(N > 6), FixedCholesky<Scalar, 6>, None> g_chol_{};  ///< ... its factor (or G + mu I's)
+  bool g_factored_ = false;  ///< g_chol_ is G's own factor
   bool warm_ = false;
 };
 
