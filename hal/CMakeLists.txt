@@ -70,6 +70,11 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_library(ntrfc::socketcan ALIAS ntrfc_socketcan)
   target_link_libraries(ntrfc_socketcan PUBLIC ntrfc_hal)
   target_compile_options(ntrfc_socketcan PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+  # UDP (the Net F/T sensor's RDT stream, hal/net/udp.hpp).
+  add_library(ntrfc_udp STATIC src/udp.cpp)
+  add_library(ntrfc::udp ALIAS ntrfc_udp)
+  target_link_libraries(ntrfc_udp PUBLIC ntrfc_hal)
+  target_compile_options(ntrfc_udp PRIVATE -Wall -Wextra -Wshadow -Wconversion)
 endif()
 
 # CiA 306 EDS files (INI, read with Debian's libinih-dev, found through pkg-config): the drives'

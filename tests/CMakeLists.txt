@@ -33,10 +33,10 @@ ntrfc_sanitizer_o0(${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_resolved_rate.cpp $
                    ${CMAKE_CURRENT_SOURCE_DIR}/firmware/test_fma_law.cpp ${CMAKE_CURRENT_SOURCE_DIR}/host-sim/test_stability_1p.cpp)
 
 # The HAL against the protocol-level emulators of host-sim (header-only: the drive, the ATI board).
-ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan SOURCES
+ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan ntrfc::udp SOURCES
            hal/test_board_runtime.cpp hal/test_can.cpp hal/test_cia402.cpp hal/test_cia301.cpp
            hal/test_socketcan.cpp hal/test_cia402_master.cpp hal/test_cia402_bringup.cpp hal/test_sdo_upload.cpp
-           hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp)
+           hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp hal/test_netft.cpp)
 target_include_directories(test_hal PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
 # Arms from their URDF (liburdfdom): the built-in arms' files, urdf2hpp's header, the refusals.

@@ -31,6 +31,7 @@ endfunction()
 
 ntrfc_fuzzer(canopen ntrfc::hal)
 ntrfc_fuzzer(ati ntrfc::hal)
+ntrfc_fuzzer(netft ntrfc::hal)
 ntrfc_fuzzer(master_link ntrfc::hal)
 ntrfc_fuzzer(candump ntrfc::can_log)
 ntrfc_fuzzer(pcap ntrfc::can_log)
