@@ -17,7 +17,7 @@ target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
 # The 1P laboratory behind CAN (the station: drive, F/T sensor, operator's station), for ntrfc-sim
 # and the board's tests.
 add_library(ntrfc_station STATIC src/station_1p.cpp)
-target_link_libraries(ntrfc_station PUBLIC ntrfc_sim)
+target_link_libraries(ntrfc_station PUBLIC ntrfc_sim ntrfc::udp)  # UDP: the Net F/T emulator's socket
 target_compile_options(ntrfc_station PRIVATE -Wall -Wextra -Wshadow)
 
 # The desktop's programs; a cross build (the aarch64 board) needs only the library, for its tests.
@@ -48,7 +48,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     src/station_6dof.cpp
     src/can_lab_6dof.cpp
     src/run_6dof_can.cpp)
-  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board)
+  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board ntrfc::udp)
   target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
 
   # The laboratories (1P, or an arm) on CAN interfaces, for ntrfc-board (Linux: SocketCAN).

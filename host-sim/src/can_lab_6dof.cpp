@@ -40,6 +40,13 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   c.heartbeat_timeout_ms = layout.heartbeat_timeout_ms;
   c.response_timeout_ms = layout.response_timeout_ms;
   c.velocity_window = layout.velocity_window;
+  c.ft_kind = layout.ft_kind;
+  c.ft_address = layout.ft_address;
+  c.ft_port = layout.ft_port;
+  c.ft_local_address = layout.ft_local_address;
+  c.ft_local_port = layout.ft_local_port;
+  c.ft_counts_per_force = layout.ft_counts_per_force;
+  c.ft_counts_per_torque = layout.ft_counts_per_torque;
   c.ft_bus = layout.ft_bus;
   c.ft_base_id = layout.ft_base_id;
   c.ft_calibration_from_bus = true;

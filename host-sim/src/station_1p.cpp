@@ -31,11 +31,15 @@ Station1P::Station1P(const config::BoardConfig& board, const Scenario1P& scenari
   plant_.set_state(scenario.initial_L_A_m, 0.0);
   drive_.set_ideal_tracking(false);
   ft_.set_noise(2, 12345);  // +-2 mN of gauge noise
+  if (!board.ft_on_can() && buses.ft_net)
+    netft_.emplace(*buses.ft_net, static_cast<double>(board.ft_counts_per_force), static_cast<double>(board.ft_counts_per_torque));
+  if (netft_) netft_->set_noise(static_cast<int>(std::lround(0.002 * static_cast<double>(board.ft_counts_per_force))), 12345);  // +-2 mN, as the Net CAN emulator's gauges
   drive_.set_position_counts(zero_counts_ + static_cast<std::int32_t>(std::lround(plant_.L_A() * counts_per_m_)));
 }
 
 void Station1P::poll() {
   ft_.poll();  // answers READ_SG with the force now, before this SYNC's period is simulated
+  if (netft_) netft_->poll();  // the RDT requests (start, stop, bias)
   drive_.poll();
   while (syncs_seen_ < drive_.syncs()) {
     ++syncs_seen_;
@@ -73,6 +77,10 @@ void Station1P::on_sync() {
   Eigen::Matrix<double, 6, 1> w = Eigen::Matrix<double, 6, 1>::Zero();
   w(board_.ft_axis) = plant_.contact_force() + ft_offset_N_;
   ft_.set_wrench(w);
+  if (netft_) {  // a record a period, streamed as the sensor does
+    netft_->set_wrench(w);
+    netft_->send();
+  }
   peak_force_N_ = std::fmax(peak_force_N_, std::fabs(plant_.contact_force()));
   // The station's cycle (master.station_rate): one command every so many control periods.
   const auto every = static_cast<std::uint64_t>(std::llround(board_.control_rate_hz / board_.station_rate_hz()));

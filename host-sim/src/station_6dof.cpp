@@ -30,6 +30,9 @@ Station6::Station6(const config::BoardConfig& board, const Scenario6& scenario, 
       master_(s_),
       ft_(*buses.ft, board.ft_base_id, station6_ft_calibration(s_)) {
   error_ = plant_.load(s_);
+  if (!board.ft_on_can() && buses.ft_net)
+    netft_.emplace(*buses.ft_net, static_cast<double>(board.ft_counts_per_force), static_cast<double>(board.ft_counts_per_torque));
+  if (netft_) netft_->set_noise(static_cast<int>(std::lround(0.002 * static_cast<double>(board.ft_counts_per_force))), 12345);  // +-2 mN, as the Net CAN emulator's gauges
   const std::size_t n = static_cast<std::size_t>(s_.joint_count());
   if (error_.empty() && board_.joints.size() != n)
     error_ = "the board config has " + std::to_string(board_.joints.size()) + " joints, the arm " + std::to_string(n);
@@ -52,6 +55,7 @@ void Station6::report_positions() {
 
 void Station6::poll() {
   ft_.poll();  // answers READ_SG with the wrench now, before this SYNC's period is simulated
+  if (netft_) netft_->poll();  // the RDT requests (start, stop, bias)
   std::uint64_t syncs = 0;
   for (auto& d : drives_) {
     d->poll();
@@ -112,7 +116,12 @@ void Station6::on_sync() {
     ++periods_;
   }
   report_positions();
-  ft_.set_wrench(plant_.wrench_S_measured());
+  const Vec<double, 6> w = plant_.wrench_S_measured();
+  ft_.set_wrench(w);
+  if (netft_) {  // a record a period, streamed as the sensor does
+    netft_->set_wrench(w);
+    netft_->send();
+  }
   const auto every = static_cast<std::uint64_t>(std::llround(board_.control_rate_hz / board_.station_rate_hz()));
   if ((syncs_seen_ - 1) % (every < 1 ? 1 : every) == 0) send_command();
 }

@@ -13,6 +13,7 @@
 
 #include "ntrfc/board/can_board.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/hal/net/udp.hpp"
 #include "ntrfc/sim/station_1p.hpp"
 
 namespace ntrfc::test {
@@ -27,6 +28,7 @@ struct Lab1P {
   sim::Scenario1P scenario;
   std::array<Bus, 4> buses;  ///< [i]: the config's bus i
   Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
+  hal::UdpLink b_net, s_net;  ///< ft.kind = "netft": the board's and the sensor's sockets on loopback
   hal::ManualClock clock;  ///< the board's time: one control period a tick
   std::unique_ptr<board::Board1P> board;
   std::unique_ptr<sim::Station1P> station;
@@ -48,8 +50,17 @@ struct Lab1P {
     set(b_amps, board::amp_filters(cfg, cfg.joint_bus(0)));
     set(b_ft, board::ft_filters(cfg));
     set(b_master, board::master_filters(cfg));
-    board = std::make_unique<board::Board1P>(cfg, board::Board1P::Buses{b_amps, b_ft, b_master}, clock, faults);
-    station = std::make_unique<sim::Station1P>(cfg, scenario, sim::Station1P::Buses{s_drive, s_ft, s_master});
+    board::Board1P::Buses bb{b_amps, b_ft, b_master};
+    sim::Station1P::Buses sb{s_drive, s_ft, s_master};
+    if (!cfg.ft_on_can()) {  // the Net F/T emulator on loopback UDP, any free ports
+      EXPECT_EQ(s_net.open("127.0.0.1", 0, "127.0.0.1", 9), "");
+      EXPECT_EQ(b_net.open("127.0.0.1", 0, "127.0.0.1", s_net.local_port()), "");
+      EXPECT_EQ(s_net.set_peer("127.0.0.1", b_net.local_port()), "");
+      bb.ft_net = &b_net;
+      sb.ft_net = &s_net;
+    }
+    board = std::make_unique<board::Board1P>(cfg, bb, clock, faults);
+    station = std::make_unique<sim::Station1P>(cfg, scenario, sb);
   }
   void tick(bool overran = false) {
     board->tick(overran);

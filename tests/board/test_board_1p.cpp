@@ -209,3 +209,61 @@ TEST(BoardConfig, EncoderScalingFromCountsGearAndLead) {
 }
 
 }  // namespace
+
+// The F/T sensor as an ATI Net F/T streaming RDT over UDP (issue 16; ft.kind = "netft"): the same
+// board against the same laboratory with the sensor's emulator on loopback UDP. The paper's 1P
+// scenario settles on the same steady force as with the Net CAN sensor, every period brings a
+// record, none lost.
+TEST(Board1P, TheNetFtSensorOverUdpGivesTheCanSensorsSteadyForce) {
+  const std::vector<std::string> netft = {"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000"};
+  double steady[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    Lab lab(k == 0 ? std::vector<std::string>{} : netft);
+    ASSERT_GE(lab.run_until(board::BoardPhase::kRunning, 2000), 0) << lab.board->fault_reason();
+    for (int i = 0; i < 8000; ++i) {
+      lab.tick();
+      ASSERT_NE(lab.board->phase(), board::BoardPhase::kFault) << lab.board->fault_reason() << " at " << i;
+    }
+    steady[k] = lab.board->mean_F_M(500);
+    EXPECT_EQ(lab.board->held_steps(), 0u);
+    if (k == 1) {
+      ASSERT_NE(lab.station->netft_emulator(), nullptr);
+      EXPECT_GT(lab.board->netft().records(), 7900u);
+      EXPECT_EQ(lab.board->netft().lost(), 0u);
+      EXPECT_EQ(lab.board->netft().late(), 0u);
+      EXPECT_EQ(lab.board->netft().malformed(), 0u);
+      lab.board->request_stop();
+      ASSERT_GE(lab.run_until(board::BoardPhase::kStopped, 200), 0) << lab.board->fault_reason();
+      lab.station->poll();
+      EXPECT_FALSE(lab.station->netft_emulator()->streaming());  // the board stopped the stream
+    }
+  }
+  const double expected = -4.444444;  // 0.1 m/s / -0.0225 m/(N s)
+  EXPECT_NEAR(steady[1], expected, 0.03 * std::fabs(expected));
+  EXPECT_NEAR(steady[1], steady[0], 0.01 * std::fabs(steady[0]));
+  std::printf("1P steady force: Net CAN sensor %.4f N, Net F/T over UDP %.4f N (v/k_F %.4f N)\n", steady[0], steady[1], expected);
+}
+
+// ft.kind = "netft": the sensor's addresses are checked, and a Net F/T is not on any CAN bus
+// (its identifiers may sit where the Net CAN board's would clash, and it adds no bus load).
+TEST(BoardConfig, TheNetFtSensorsFieldsAreChecked) {
+  const std::vector<std::string> netft = {"ft.kind=\"netft\""};
+  auto with = [&](const std::string& o) {
+    std::vector<std::string> v = netft;
+    v.push_back(o);
+    return config::load_board_config(kConfig, v);
+  };
+  EXPECT_TRUE(config::load_board_config(kConfig, netft).ok) << config::load_board_config(kConfig, netft).error;
+  for (const auto& [o, expect] : {std::pair<std::string, std::string>{"ft.address=\"192.168.1\"", "ft.address: \"192.168.1\" is not a dotted IPv4 address"},
+                                  {"ft.address=\"sensor.local\"", "ft.address: \"sensor.local\" is not a dotted IPv4 address"},
+                                  {"ft.local_address=\"\"", "ft.local_address: \"\" is not a dotted IPv4 address"},
+                                  {"ft.port=0", "ft.port: must be in [1, 65535]"},
+                                  {"ft.kind=\"serial\"", "ft.kind: must be \"netcan\" or \"netft\""}}) {
+    const auto r = with(o);
+    EXPECT_FALSE(r.ok) << o;
+    EXPECT_NE(r.error.find(expect), std::string::npos) << o << " -> " << r.error;
+    EXPECT_EQ(r.error.find('\n'), std::string::npos);
+  }
+  // The base id that clashes with node 1's CANopen frames on the Net CAN board is no clash here.
+  EXPECT_TRUE(with("ft.base_id=0x18").ok);
+}

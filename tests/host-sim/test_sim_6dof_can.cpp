@@ -313,3 +313,31 @@ TEST(BoardUrdf, ALayoutForAnotherJointCountIsRefused) {
   EXPECT_NE(b.error.find("board.model: the laboratory's arm has 6 joints, the layout (\"urdf\") 7"), std::string::npos) << b.error;
   EXPECT_EQ(a.ticks + b.ticks, 0);
 }
+
+// The wrist sensor as an ATI Net F/T streaming RDT over UDP (issue 16; ft.kind = "netft"): the
+// corner through CAN with the sensor's emulator on loopback UDP instead of the Net CAN board on
+// the third bus. The steady forces are the CAN sensor's run's within 1%, v/K_F within 3%; every
+// period a record, none lost; the third bus carries the master link only.
+TEST(Sim6OverCan, TheCornerWithTheNetFtSensorOverUdp) {
+  const config::BoardConfig can = layout("merlin_3bus.toml");
+  const config::BoardConfig udp =
+      layout("merlin_3bus.toml", {"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000"});
+  for (const config::BusLoad& l : config::bus_loads(udp))
+    if (l.name == "can2") EXPECT_LT(l.load, 0.4) << l.summary();  // the master link alone
+  const Scenario6 s = scenario("6dof_corner.toml");
+  const Summary6 a = run_6dof_can(s, can), b = run_6dof_can(s, udp);
+  ASSERT_EQ(b.error, "");
+  ASSERT_TRUE(b.ok) << b.supervisor_reason;
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LT(rel(b.F_ss_N[k], a.F_ss_N[k]), 0.01) << "axis " << k << ": " << b.F_ss_N[k] << " vs " << a.F_ss_N[k];
+    EXPECT_LT(rel(b.F_ss_N[k], b.F_theory_N[k]), 0.03) << "axis " << k;
+  }
+  EXPECT_GT(b.ft_records, static_cast<std::uint64_t>(b.ticks) - 5);
+  EXPECT_EQ(b.ft_lost, 0u);
+  EXPECT_EQ(b.ft_late, 0u);
+  EXPECT_EQ(a.ft_records, 0u);  // the Net CAN run has no RDT records
+  std::printf("corner, Net F/T over UDP: F_ss {%.3f, %.3f, %.3f} lbf (Net CAN {%.3f, %.3f, %.3f}), %llu records\n",
+              b.F_ss_N[0] / kNewtonPerLbf, b.F_ss_N[1] / kNewtonPerLbf, b.F_ss_N[2] / kNewtonPerLbf, a.F_ss_N[0] / kNewtonPerLbf,
+              a.F_ss_N[1] / kNewtonPerLbf, a.F_ss_N[2] / kNewtonPerLbf,
+              static_cast<unsigned long long>(b.ft_records));
+}

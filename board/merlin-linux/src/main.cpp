@@ -42,6 +42,7 @@
 #endif
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
+#include "ntrfc/hal/net/udp.hpp"
 #include "ntrfc/hal/clock.hpp"
 
 namespace {
@@ -238,7 +239,17 @@ int main(int argc, char** argv) {
   for (int bi = 0; bi < static_cast<int>(cfg.buses.size()) && bi < board::kMaxBuses; ++bi)
     if (loads[static_cast<std::size_t>(bi)].drives > 0)
       opens.push_back({&amps_bus[static_cast<std::size_t>(bi)], bi, board::amp_filters(cfg, bi), "servo amplifiers on " + cfg.buses[static_cast<std::size_t>(bi)].name});
-  opens.push_back({&ft_bus, cfg.ft_bus_index(), board::ft_filters(cfg), "F/T sensor"});
+  if (cfg.ft_on_can()) opens.push_back({&ft_bus, cfg.ft_bus_index(), board::ft_filters(cfg), "F/T sensor"});
+  // ft.kind = "netft": the sensor's RDT stream over UDP, from its address only.
+  hal::UdpLink ft_net;
+  if (!cfg.ft_on_can()) {
+    const std::string err = ft_net.open(cfg.ft_local_address, static_cast<std::uint16_t>(cfg.ft_local_port), cfg.ft_address,
+                                        static_cast<std::uint16_t>(cfg.ft_port));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-board: F/T sensor (netft): %s\n", err.c_str());
+      return 1;
+    }
+  }
   opens.push_back({&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"});
   for (auto& o : opens) {
     const config::BusConfig& bus = cfg.buses[static_cast<std::size_t>(o.bus_index)];
@@ -278,7 +289,7 @@ int main(int argc, char** argv) {
   std::array<hal::CanBus*, board::kMaxBuses> amps_dev{};
   for (const Open& o : opens)
     if (o.bus != &ft_bus && o.bus != &master_bus) amps_dev[static_cast<std::size_t>(o.bus_index)] = device(*o.bus, o.bus_index);
-  hal::CanBus* ft_dev = device(ft_bus, cfg.ft_bus_index());
+  hal::CanBus* ft_dev = cfg.ft_on_can() ? device(ft_bus, cfg.ft_bus_index()) : nullptr;
   hal::CanBus* master_dev = device(master_bus, cfg.master_bus_index());
 
   // Real-time set-up: each step says what it could not do, and the board goes on.
@@ -305,6 +316,7 @@ int main(int argc, char** argv) {
     buses.amps = amps_dev;
     buses.ft = ft_dev;
     buses.master = master_dev;
+    buses.ft_net = cfg.ft_on_can() ? nullptr : &ft_net;
     return run_board<Board>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
   };
   if (cfg.joint_count() == 1) return run(static_cast<board::Board1P*>(nullptr));

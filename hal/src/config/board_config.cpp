@@ -241,14 +241,32 @@ std::string validate(const BoardConfig& c) {
   }
   if (c.lpf_cutoff_hz >= c.control_rate_hz / 2)
     return "ntrfc.lpf_cutoff_hz: must be below half the control rate (" + fmt(c.control_rate_hz / 2) + " Hz)";
-  if (!c.ft_calibration_from_bus) {
+  if (!c.ft_on_can()) {
+    // RDT streams counts: the counts per unit are the sensor's configuration, given here.
+    for (const std::string* a : {&c.ft_address, &c.ft_local_address}) {
+      const std::string& s = *a;
+      int parts = 0, digits = 0;
+      bool ok = !s.empty();
+      for (char ch : s) {
+        if (ch == '.') {
+          ok = ok && digits > 0;
+          ++parts;
+          digits = 0;
+        } else {
+          ok = ok && std::isdigit(static_cast<unsigned char>(ch)) && ++digits <= 3;
+        }
+      }
+      if (!ok || parts != 3 || digits == 0)
+        return std::string(a == &c.ft_address ? "ft.address" : "ft.local_address") + ": \"" + s + "\" is not a dotted IPv4 address";
+    }
+  } else if (!c.ft_calibration_from_bus) {
     for (double v : c.ft_matrix)
       if (std::isnan(v)) return "ft.matrix: missing (ft.calibration = \"config\" needs the 36 elements)";
   }
   // Identifier clashes between the devices on one bus.
   const std::uint32_t ft_lo = static_cast<std::uint32_t>(c.ft_base_id) << 4, ft_hi = ft_lo + 0xF;
   const std::uint32_t master_frames = c.master_station_control ? 4 : 3;
-  const bool ft_with_master = c.ft_bus_index() == c.master_bus_index();
+  const bool ft_with_master = c.ft_on_can() && c.ft_bus_index() == c.master_bus_index();
   auto in_ft = [&](std::uint32_t id) { return id >= ft_lo && id <= ft_hi; };
   auto in_master = [&](std::uint32_t id) { return id >= c.master_base_id && id < c.master_base_id + master_frames; };
   if (ft_with_master)
@@ -261,7 +279,7 @@ std::string validate(const BoardConfig& c) {
     for (std::uint32_t base : {0x080u, 0x180u, 0x200u, 0x580u, 0x600u, 0x700u}) {
       const std::uint32_t id = base + c.joints[j].node;
       const std::string clash = " CANopen identifier " + hex(id) + " of node " + std::to_string(c.joints[j].node) + " on the same bus";
-      if (bus == c.ft_bus_index() && in_ft(id))
+      if (c.ft_on_can() && bus == c.ft_bus_index() && in_ft(id))
         return "ft.base_id: its frames (" + hex(ft_lo) + ".." + hex(ft_hi) + ") include the" + clash;
       if (bus == c.master_bus_index() && in_master(id))
         return "master.base_id: its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) + ") include the" + clash;
@@ -331,6 +349,13 @@ Schema<BoardConfig> make_schema() {
   s.per_axis("servo_pd", "kP", &C::kP, joints, "N/m or N m/rad", Range::closed(0, 1e9), "the firmware's PD per joint (effort-mode boards)")
       .required = true;
   s.per_axis("servo_pd", "kD", &C::kD, joints, "N s/m or N m s/rad", Range::closed(0, 1e9), "the firmware's PD per joint").required = true;
+  s.choice("ft", "kind", &C::ft_kind, {"netcan", "netft"},
+           "netcan: an ATI Net CAN board on ft.bus; netft: a Net F/T or Axia streaming RDT over UDP (ft.address, ft.port; "
+           "counts per unit: ft.counts_per_force, ft.counts_per_torque)");
+  s.text("ft", "address", &C::ft_address, "netft: the sensor's IPv4 address");
+  s.integer("ft", "port", &C::ft_port, 1, 65535, "", "netft: the sensor's RDT port (ATI: 49152)");
+  s.text("ft", "local_address", &C::ft_local_address, "netft: the board's IPv4 address to bind (0.0.0.0: any)");
+  s.integer("ft", "local_port", &C::ft_local_port, 0, 65535, "", "netft: the board's UDP port (0: any free one)");
   s.text("ft", "bus", &C::ft_bus, "the bus the sensor is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("ft", "base_id", &C::ft_base_id, 0, 0x7F, "", "ATI Net CAN base id: identifiers base<<4 .. +15").required = true;
   s.integer("ft", "axis", &C::ft_axis, 0, 5, "", "the sensor axis a 1-axis model reads (0..5: Fx..Tz)").required = true;

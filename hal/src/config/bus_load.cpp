@@ -62,7 +62,7 @@ std::vector<BusLoad> bus_loads(const BoardConfig& c) {
       l.terms.push_back({"heartbeats every " + std::to_string(c.heartbeat_producer_ms) + " ms",
                          l.drives * worst_case_frame_bits(1) * (l.period_s * 1e3) / c.heartbeat_producer_ms});
     }
-    if (c.ft_bus_index() == static_cast<int>(b))
+    if (c.ft_on_can() && c.ft_bus_index() == static_cast<int>(b))
       l.terms.push_back({"F/T: READ_SG + 2 replies",
                          static_cast<double>(worst_case_frame_bits(0) + worst_case_frame_bits(8) + worst_case_frame_bits(6))});
     if (c.master_bus_index() == static_cast<int>(b)) {

@@ -24,12 +24,14 @@
 #include "ntrfc/config/controller_setup.hpp"
 #include "ntrfc/controller.hpp"
 #include "ntrfc/hal/ati/ati_ft_sensor.hpp"
+#include "ntrfc/hal/ati/netft_sensor.hpp"
 #include "ntrfc/hal/axis_select.hpp"
 #include "ntrfc/hal/board_runtime.hpp"
 #include "ntrfc/hal/can/bus_monitor.hpp"
 #include "ntrfc/hal/canopen/cia402_servo_amps.hpp"
 #include "ntrfc/hal/fault_devices.hpp"
 #include "ntrfc/hal/master_link.hpp"
+#include "ntrfc/hal/net/datagram.hpp"
 #include "ntrfc/identity_kinematics.hpp"
 #include "ntrfc/serial_chain_kinematics.hpp"
 
@@ -76,6 +78,20 @@ struct OperatorDevices<S, 6> {
   hal::MasterDevice<S, 6>& master;
 };
 
+/// What a device with no link of its kind is given: nothing arrives, nothing can be sent.
+class NoCanBus final : public hal::CanBus {
+ public:
+  bool send(const hal::CanFrame&) override { return false; }
+  bool receive(hal::CanFrame&) override { return false; }
+  bool set_filters(const hal::CanFilter*, std::size_t) override { return true; }
+  hal::CanBusState state() const override { return hal::CanBusState::kErrorActive; }
+};
+class NoDatagramLink final : public hal::DatagramLink {
+ public:
+  bool send(const std::uint8_t*, std::size_t) override { return false; }
+  long receive(std::uint8_t*, std::size_t) override { return -1; }
+};
+
 template <class Controller>
 class CanBoard {
  public:
@@ -92,8 +108,9 @@ class CanBoard {
   /// (by bus index), the F/T sensor's and the master link's.
   struct Buses {
     std::array<hal::CanBus*, kMaxBuses> amps{};
-    hal::CanBus* ft = nullptr;
+    hal::CanBus* ft = nullptr;        ///< ft.kind = "netcan"
     hal::CanBus* master = nullptr;
+    hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the link to the sensor's RDT port
     Buses() = default;
     /// One endpoint for every drive (one bus), one for the sensor, one for the master link.
     Buses(hal::CanBus& a, hal::CanBus& f, hal::CanBus& m) : ft(&f), master(&m) { amps.fill(&a); }
@@ -105,12 +122,14 @@ class CanBoard {
   CanBoard(const BoardConfig& config, Buses buses, const hal::Clock& clock, const hal::FaultSwitches* faults = nullptr)
       : config_(config),
         amps_(joints_of(config, buses), cia402_master_config(config), clock, config.velocity_window),
-        ft6_(*buses.ft, config.ft_base_id, ft_calibration(config), static_cast<std::uint16_t>(config.ft_stale_ticks),
+        ft6_(buses.ft ? *buses.ft : no_bus_, config.ft_base_id, ft_calibration(config), static_cast<std::uint16_t>(config.ft_stale_ticks),
              config.ft_calibration_from_bus ? static_cast<std::uint16_t>(config.ticks(config.response_timeout_ms)) : 0),
+        netft_(buses.ft_net ? *buses.ft_net : no_link_, static_cast<double>(config.ft_counts_per_force),
+               static_cast<double>(config.ft_counts_per_torque), static_cast<std::uint16_t>(config.ft_stale_ticks)),
         master6_(*buses.master, config.master_base_id, static_cast<std::uint16_t>(config.ticks(config.master_timeout_ms)),
                  config.master_station_control ? static_cast<std::uint16_t>(config.ticks(config.master_control_timeout_ms)) : 0,
                  config.master_rate_lsb),
-        front_(ft6_, master6_, config),
+        front_(config.ft_on_can() ? static_cast<hal::ForceTorqueSensor<Scalar, 6>&>(ft6_) : netft_, master6_, config),
         faulty_(front_.master, front_.ft, amps_, &buses_, faults ? *faults : no_faults_),
         controller_(kinematics(config)),
         runtime_(controller_,
@@ -170,6 +189,8 @@ class CanBoard {
   std::uint64_t held_steps() const { return held_steps_; }
   const Amps& amps() const { return amps_; }
   const hal::AtiForceTorqueSensor<Scalar>& ft() const { return ft6_; }
+  /// ft.kind = "netft": the Net F/T device (records, lost, late, malformed).
+  const hal::NetFtSensor<Scalar>& netft() const { return netft_; }
   const hal::master_link::MasterLinkDevice<Scalar>& master_link() const { return master6_; }
   /// Station control: resets accepted and refused (the cause was still present).
   std::uint32_t resets() const { return runtime_.resets(); }
@@ -227,7 +248,10 @@ class CanBoard {
 
   BoardConfig config_;
   Amps amps_;
+  NoCanBus no_bus_;
+  NoDatagramLink no_link_;
   hal::AtiForceTorqueSensor<Scalar> ft6_;
+  hal::NetFtSensor<Scalar> netft_;
   hal::master_link::MasterLinkDevice<Scalar> master6_;
   OperatorDevices<Scalar, kCart> front_;
   hal::CanBusMonitor<kMaxBuses + 2> buses_;

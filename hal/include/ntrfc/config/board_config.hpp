@@ -110,6 +110,15 @@ struct BoardConfig {
   std::vector<double> kP, kD;
 
   // [ft]
+  /// The sensor's link: an ATI Net CAN board on a CAN bus ("netcan"), or a Net F/T / Axia
+  /// streaming RDT over UDP ("netft", hal/ati/netft_sensor.hpp).
+  enum class FtKind { kNetCan = 0, kNetFt };
+  FtKind ft_kind = FtKind::kNetCan;
+  std::string ft_address = "192.168.1.1";    ///< netft: the sensor's IPv4 address
+  int ft_port = 49152;                        ///< netft: its RDT port
+  std::string ft_local_address = "0.0.0.0";  ///< netft: the board's address to bind
+  int ft_local_port = 49152;                  ///< netft: the board's port (0: any)
+  bool ft_on_can() const { return ft_kind == FtKind::kNetCan; }
   std::string ft_bus;               ///< "": the first bus
   std::uint8_t ft_base_id = 1;
   int ft_axis = 0;                  ///< the sensor axis a 1-axis model reads (0..5: Fx..Tz)

@@ -23,6 +23,7 @@
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/clock.hpp"
+#include "ntrfc/hal/net/udp.hpp"
 #include "ntrfc/sim/station_6dof.hpp"
 
 namespace ntrfc::sim {
@@ -84,6 +85,17 @@ class CanLab {
     bb.master = &b_master_;
     sb.ft = &s_ft_;
     sb.master = &s_master_;
+    if (!cfg_.ft_on_can()) {  // ft.kind = "netft": the sensor's emulator on loopback UDP, any free ports
+      std::string why = s_net_.open("127.0.0.1", 0, "127.0.0.1", 9);
+      if (why.empty()) why = b_net_.open("127.0.0.1", 0, "127.0.0.1", s_net_.local_port());
+      if (why.empty()) why = s_net_.set_peer("127.0.0.1", b_net_.local_port());
+      if (!why.empty()) {
+        error_ = "ft: loopback UDP: " + why;
+        return;
+      }
+      bb.ft_net = &b_net_;
+      sb.ft_net = &s_net_;
+    }
     station_ = std::make_unique<Station6>(cfg_, s_, sb);
     if (!station_->error().empty()) {
       error_ = station_->error();
@@ -146,6 +158,7 @@ class CanLab {
   std::array<typename Bus::Endpoint, board::kMaxBuses> amps_;
   std::array<typename Bus::Endpoint, kJoints> s_drive_;
   typename Bus::Endpoint b_ft_, b_master_, s_ft_, s_master_;
+  hal::UdpLink b_net_, s_net_;  ///< ft.kind = "netft": the board's and the sensor's sockets
   hal::ManualClock clock_;
   std::unique_ptr<Station6> station_;
   std::unique_ptr<Board> board_;

@@ -65,6 +65,8 @@ struct Summary6 {
   Arr3 hand_mean_N{};           ///< phantom master: the hand's force on the stylus, mean over the steady window
   // Through CAN (run_6dof_can): the ticks bring-up and enabling took before the first running one.
   int bring_up_ticks = 0;
+  // Through CAN with ft.kind = "netft": the Net F/T device's RDT records taken, lost and late.
+  std::uint64_t ft_records = 0, ft_lost = 0, ft_late = 0;
   // Speed.
   double wall_s = 0;
   double real_time_factor = 0;

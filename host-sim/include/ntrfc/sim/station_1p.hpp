@@ -16,11 +16,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "ntrfc/config/board_config.hpp"
 #include "ntrfc/hal/can/bus.hpp"
 #include "ntrfc/sim/ati_ft_emulator.hpp"
 #include "ntrfc/sim/cia402_drive_emulator.hpp"
+#include "ntrfc/sim/netft_emulator.hpp"
 #include "ntrfc/sim/plant_1p.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 
@@ -36,6 +38,7 @@ class Station1P {
     hal::CanBus& drive;
     hal::CanBus& ft;
     hal::CanBus& master;
+    hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the sensor's UDP socket (a Net F/T emulator on it)
   };
   /// Bus layout and scaling from the board's config, physics and operator from the scenario.
   Station1P(const config::BoardConfig& board, const Scenario1P& scenario, Buses buses);
@@ -56,6 +59,8 @@ class Station1P {
   // Fault injection (tests): the devices misbehave as hardware can.
   Cia402DriveEmulator& drive_emulator() { return drive_; }
   AtiFtEmulator& ft_emulator() { return ft_; }
+  /// ft.kind = "netft": the Net F/T emulator, else nullptr.
+  NetFtEmulator* netft_emulator() { return netft_ ? &*netft_ : nullptr; }
   /// The operator's station stops sending (cable pulled, station crashed).
   void set_master_silent(bool s) { master_silent_ = s; }
   /// Added to the force the sensor reports (a large value saturates its gauges).
@@ -81,6 +86,7 @@ class Station1P {
   Plant1P plant_;
   Cia402DriveEmulator drive_;
   AtiFtEmulator ft_;
+  std::optional<NetFtEmulator> netft_;
   std::uint64_t syncs_seen_ = 0;
   double prev_target_m_ = 0;
   bool have_prev_target_ = false;

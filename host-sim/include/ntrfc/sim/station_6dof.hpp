@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@
 #include "ntrfc/sim/ati_ft_emulator.hpp"
 #include "ntrfc/sim/cia402_drive_emulator.hpp"
 #include "ntrfc/sim/devices_6dof.hpp"
+#include "ntrfc/sim/netft_emulator.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
 
 namespace ntrfc::sim {
@@ -42,6 +44,7 @@ class Station6 {
     std::array<hal::CanBus*, kMaxArmJoints> drive{};  ///< drive j's endpoint on its bus (one per joint)
     hal::CanBus* ft = nullptr;
     hal::CanBus* master = nullptr;
+    hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the sensor's UDP socket (a Net F/T emulator on it)
   };
   /// Bus layout, nodes and scaling from the board's config; physics and operator from the scenario.
   Station6(const config::BoardConfig& board, const Scenario6& scenario, Buses buses);
@@ -72,6 +75,8 @@ class Station6 {
   // Fault injection (tests): the devices misbehave as hardware can.
   Cia402DriveEmulator& drive(int j) { return *drives_[static_cast<std::size_t>(j)]; }
   AtiFtEmulator& ft_emulator() { return ft_; }
+  /// ft.kind = "netft": the Net F/T emulator, else nullptr.
+  NetFtEmulator* netft_emulator() { return netft_ ? &*netft_ : nullptr; }
   void set_master_silent(bool s) { master_silent_ = s; }
   void set_estop(bool pressed) { estop_ = pressed; }
   void request_reset() { reset_pending_ = true; }
@@ -90,6 +95,7 @@ class Station6 {
   SimMaster6<double> master_;
   std::vector<std::unique_ptr<Cia402DriveEmulator>> drives_;  ///< one per joint
   AtiFtEmulator ft_;
+  std::optional<NetFtEmulator> netft_;
   std::array<double, kMaxArmJoints> counts_per_rad_{};
   std::array<std::int32_t, kMaxArmJoints> zero_counts_{};
   std::uint64_t syncs_seen_ = 0, periods_ = 0, commands_ = 0, reflections_ = 0;
