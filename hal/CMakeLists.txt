@@ -94,3 +94,15 @@ if(NTRFC_HOST_TOOLS)
   target_link_libraries(ntrfc_config_eds PUBLIC ntrfc_config ntrfc_eds)
   target_compile_options(ntrfc_config_eds PRIVATE -Wall -Wextra -Wshadow)
 endif()
+
+# The master link over UDP (hal/master_link_udp.hpp): every datagram authenticated with Debian's
+# libsodium (crypto_auth). Host code of the build machine (tests, and the fuzz preset): not the
+# firmware, not bare metal, not the cross builds; tools/setup lists it in the group `all`.
+if(NTRFC_HOST_TOOLS OR NTRFC_FUZZ)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+  add_library(ntrfc_master_udp STATIC src/master_link_udp.cpp)
+  add_library(ntrfc::master_udp ALIAS ntrfc_master_udp)
+  target_link_libraries(ntrfc_master_udp PUBLIC ntrfc_hal PRIVATE PkgConfig::SODIUM)
+  target_compile_options(ntrfc_master_udp PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+endif()

@@ -39,6 +39,11 @@ ntrfc_test(test_hal LIBS ntrfc::hal ntrfc::can_log ntrfc::socketcan ntrfc::udp S
            hal/test_servo_amps.cpp hal/test_ati.cpp hal/test_master_link.cpp hal/test_netft.cpp)
 target_include_directories(test_hal PRIVATE ${PROJECT_SOURCE_DIR}/host-sim/include)
 
+# The master link over UDP, authenticated with libsodium (host builds with the test tools).
+if(TARGET ntrfc_master_udp)
+  ntrfc_test(test_master_udp LIBS ntrfc::master_udp ntrfc::udp SOURCES hal/test_master_udp.cpp)
+endif()
+
 # Arms from their URDF (liburdfdom): the built-in arms' files, urdf2hpp's header, the refusals.
 if(TARGET ntrfc_urdf)
   ntrfc_test(test_urdf LIBS ntrfc::urdf SOURCES hal/test_urdf_arm.cpp)

@@ -10,6 +10,7 @@
 #include "ntrfc/hal/ati/netft_rdt.hpp"
 #include "ntrfc/hal/ati/netft_sensor.hpp"
 #include "ntrfc/hal/net/udp.hpp"
+#include "../support/udp_loopback.hpp"
 #include "ntrfc/sim/netft_emulator.hpp"
 
 using namespace ntrfc;
@@ -73,14 +74,7 @@ TEST(NetFtRdt, TheTrackerCountsGapsAndDropsLateRecordsAcrossTheWrap) {
   EXPECT_EQ(t.lost(), 2u);
 }
 
-struct Loopback {
-  UdpLink board, sensor;
-  Loopback() {
-    EXPECT_EQ(sensor.open("127.0.0.1", 0, "127.0.0.1", 9), "");
-    EXPECT_EQ(board.open("127.0.0.1", 0, "127.0.0.1", sensor.local_port()), "");
-    EXPECT_EQ(sensor.set_peer("127.0.0.1", board.local_port()), "");
-  }
-};
+using Link = ntrfc::test::UdpLoopback;  // .board, .device (the sensor)
 
 Cartesian<double, 6> wrench(double fx, double fy, double fz, double tx, double ty, double tz) {
   Cartesian<double, 6> w;
@@ -90,9 +84,9 @@ Cartesian<double, 6> wrench(double fx, double fy, double fz, double tx, double t
 
 // The device against the emulator over loopback UDP, tick by tick as the board runs it.
 TEST(NetFtSensor, StreamsBiasesAndCountsLossOverLoopbackUdp) {
-  Loopback net;
+  Link net;
   const double cpf = 1000000, cpt = 1000000;  // the Net F/T's usual counts per N and per N m
-  sim::NetFtEmulator emu(net.sensor, cpf, cpt);
+  sim::NetFtEmulator emu(net.device, cpf, cpt);
   NetFtSensor<double> ft(net.board, cpf, cpt, 2);
   Cartesian<double, 6> F;
   EXPECT_EQ(ft.read_wrench(F), DeviceStatus::kStale);  // nothing yet
@@ -158,8 +152,8 @@ TEST(NetFtSensor, StreamsBiasesAndCountsLossOverLoopbackUdp) {
 // A datagram from anyone but the configured sensor is dropped before the decoder; a malformed one
 // from the sensor is counted and changes nothing.
 TEST(NetFtSensor, ForeignAndMalformedDatagramsNeverChangeTheReading) {
-  Loopback net;
-  sim::NetFtEmulator emu(net.sensor, 1e6, 1e6);
+  Link net;
+  sim::NetFtEmulator emu(net.device, 1e6, 1e6);
   NetFtSensor<double> ft(net.board, 1e6, 1e6, 2);
   ASSERT_EQ(ft.activate(), Result::kOk);
   emu.set_wrench(wrench(1, 2, 3, 0, 0, 0));
@@ -177,7 +171,7 @@ TEST(NetFtSensor, ForeignAndMalformedDatagramsNeverChangeTheReading) {
   const auto fb = netft::encode(forged);
   ASSERT_TRUE(intruder.send(fb.data(), fb.size()));
   const std::uint8_t junk[5] = {1, 2, 3, 4, 5};
-  ASSERT_TRUE(net.sensor.send(junk, sizeof junk));  // from the sensor's own address, malformed
+  ASSERT_TRUE(net.device.send(junk, sizeof junk));  // from the sensor's own address, malformed
   Cartesian<double, 6> G;
   ft.read_wrench(G);
   EXPECT_EQ(G, good);

@@ -323,7 +323,9 @@ TEST(Sim6OverCan, TheCornerWithTheNetFtSensorOverUdp) {
   const config::BoardConfig udp =
       layout("merlin_3bus.toml", {"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000"});
   for (const config::BusLoad& l : config::bus_loads(udp))
-    if (l.name == "can2") EXPECT_LT(l.load, 0.4) << l.summary();  // the master link alone
+    if (l.name == "can2") {
+      EXPECT_LT(l.load, 0.4) << l.summary();  // the master link alone
+    }
   const Scenario6 s = scenario("6dof_corner.toml");
   const Summary6 a = run_6dof_can(s, can), b = run_6dof_can(s, udp);
   ASSERT_EQ(b.error, "");

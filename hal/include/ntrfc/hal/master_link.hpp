@@ -105,6 +105,21 @@ inline bool decode_control(const CanFrame& f, std::uint8_t& flags, std::uint8_t&
   return true;
 }
 
+/// What every master link does at the end of a read: age the last command and the last control
+/// message by one tick, hand out the rate, and say whether the link holds (kStale before the first
+/// command, kFault once the last one is older than `timeout` ticks).
+struct CommandAge {
+  std::uint16_t since = 0, control_since = 0;  ///< ticks since the last command, the last control message
+  template <class Scalar>
+  DeviceStatus finish(const double rate[6], bool accepted_any, std::uint16_t timeout, Cartesian<Scalar, 6>& xdot_C) {
+    if (since < 0xFFFF) ++since;
+    if (control_since < 0xFFFF) ++control_since;
+    for (int i = 0; i < 6; ++i) xdot_C(i) = static_cast<Scalar>(rate[i]);
+    if (!accepted_any) return DeviceStatus::kStale;
+    return since > timeout ? DeviceStatus::kFault : DeviceStatus::kOk;
+  }
+};
+
 /// The board side: a MasterDevice reading rate commands, sending force reflection.
 template <class Scalar>
 class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
@@ -142,7 +157,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
             for (int i = 0; i < 6; ++i) rate_[i] = pending_[i];
             last_seq_ = seq_[0];
             accepted_any_ = true;
-            since_ = 0;
+            age_.since = 0;
             ++commands_;
           }
           have_[0] = have_[1] = false;
@@ -154,7 +169,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
           if ((flags & kResetBit) && (!control_any_ || cseq != control_seq_)) ++reset_requests_;
           control_seq_ = cseq;
           control_any_ = true;
-          control_since_ = 0;
+          age_.control_since = 0;
         } else {
           ++bad_frames_;
         }
@@ -162,11 +177,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
         ++bad_frames_;
       }
     }
-    if (since_ < 0xFFFF) ++since_;
-    if (control_since_ < 0xFFFF) ++control_since_;
-    for (int i = 0; i < 6; ++i) xdot_C(i) = static_cast<Scalar>(rate_[i]);
-    if (!accepted_any_) return DeviceStatus::kStale;
-    return since_ > timeout_ ? DeviceStatus::kFault : DeviceStatus::kOk;
+    return age_.finish(rate_, accepted_any_, timeout_, xdot_C);
   }
 
   /// Force reflection to the station: the contact force (N) the operator's hand should feel.
@@ -179,7 +190,7 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   /// CONTROL frames silent for more than the control timeout (or never heard). Call after
   /// read_rate(). Without station control: never.
   bool estop() const override {
-    return control_timeout_ > 0 && (!control_any_ || estop_pressed_ || control_since_ > control_timeout_);
+    return control_timeout_ > 0 && (!control_any_ || estop_pressed_ || age_.control_since > control_timeout_);
   }
   /// Reset requests received so far (each new sequence number carrying the reset bit).
   std::uint32_t reset_requests() const override { return reset_requests_; }
@@ -199,12 +210,11 @@ class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
   bool have_[2] = {false, false};
   std::uint8_t last_seq_ = 0;
   bool accepted_any_ = false;
-  std::uint16_t since_ = 0;
+  CommandAge age_;
   std::uint32_t commands_ = 0, bad_frames_ = 0;
   std::uint8_t reflect_seq_ = 0;
   bool control_any_ = false, estop_pressed_ = true;
   std::uint8_t control_seq_ = 0;
-  std::uint16_t control_since_ = 0;
   std::uint32_t reset_requests_ = 0;
 };
 

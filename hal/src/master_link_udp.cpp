@@ -1,0 +1,103 @@
+#include "ntrfc/hal/master_link_udp.hpp"
+
+#include <sodium.h>
+
+#include <cctype>
+#include <cstring>
+
+namespace ntrfc::hal::master_udp {
+namespace {
+
+static_assert(crypto_auth_KEYBYTES == kKeyBytes && crypto_auth_BYTES == kTagBytes, "libsodium's crypto_auth sizes");
+
+void put16(std::uint8_t* p, std::int16_t v) {
+  const auto u = static_cast<std::uint16_t>(v);
+  p[0] = static_cast<std::uint8_t>(u >> 8);
+  p[1] = static_cast<std::uint8_t>(u);
+}
+std::int16_t get16(const std::uint8_t* p) { return static_cast<std::int16_t>(static_cast<std::uint16_t>((p[0] << 8) | p[1])); }
+
+void header(std::uint8_t* p, std::uint8_t type, std::uint64_t seq) {
+  p[0] = 'N';
+  p[1] = 'M';
+  p[2] = kVersion;
+  p[3] = type;
+  for (int i = 0; i < 8; ++i) p[4 + i] = static_cast<std::uint8_t>(seq >> (56 - 8 * i));
+}
+
+bool header_ok(const std::uint8_t* p, std::uint8_t type) { return p[0] == 'N' && p[1] == 'M' && p[2] == kVersion && p[3] == type; }
+
+std::uint64_t seq_of(const std::uint8_t* p) {
+  std::uint64_t s = 0;
+  for (int i = 0; i < 8; ++i) s = (s << 8) | p[4 + i];
+  return s;
+}
+
+void sign(const Key& key, std::uint8_t* p, std::size_t body) { crypto_auth(p + body, p, body, key.data()); }
+bool verify(const Key& key, const std::uint8_t* p, std::size_t body) { return crypto_auth_verify(p + body, p, body, key.data()) == 0; }
+
+}  // namespace
+
+bool available() {
+  static const bool ok = sodium_init() >= 0;  // thread-safe, idempotent
+  return ok;
+}
+
+std::array<std::uint8_t, kCommandBytes> encode(const Key& key, const Command& c) {
+  std::array<std::uint8_t, kCommandBytes> b{};
+  header(b.data(), kCommand, c.seq);
+  for (int i = 0; i < 6; ++i) put16(b.data() + kHeaderBytes + 2 * i, c.counts[static_cast<std::size_t>(i)]);
+  b[kHeaderBytes + 12] = c.flags;
+  if (available()) sign(key, b.data(), kCommandBytes - kTagBytes);
+  return b;
+}
+
+std::array<std::uint8_t, kReflectBytes> encode(const Key& key, const Reflection& r) {
+  std::array<std::uint8_t, kReflectBytes> b{};
+  header(b.data(), kReflect, r.seq);
+  for (int i = 0; i < 3; ++i) put16(b.data() + kHeaderBytes + 2 * i, r.counts[static_cast<std::size_t>(i)]);
+  if (available()) sign(key, b.data(), kReflectBytes - kTagBytes);
+  return b;
+}
+
+Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Command& out) {
+  if (n != kCommandBytes || !header_ok(p, kCommand)) return Verdict::kMalformed;
+  const std::uint8_t flags = p[kHeaderBytes + 12];
+  if ((flags & ~(master_link::kEstopBit | master_link::kResetBit)) != 0) return Verdict::kMalformed;
+  if (!available() || !verify(key, p, kCommandBytes - kTagBytes)) return Verdict::kForged;
+  out.seq = seq_of(p);
+  for (int i = 0; i < 6; ++i) out.counts[static_cast<std::size_t>(i)] = get16(p + kHeaderBytes + 2 * i);
+  out.flags = flags;
+  return Verdict::kOk;
+}
+
+Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Reflection& out) {
+  if (n != kReflectBytes || !header_ok(p, kReflect)) return Verdict::kMalformed;
+  if (!available() || !verify(key, p, kReflectBytes - kTagBytes)) return Verdict::kForged;
+  out.seq = seq_of(p);
+  for (int i = 0; i < 3; ++i) out.counts[static_cast<std::size_t>(i)] = get16(p + kHeaderBytes + 2 * i);
+  return Verdict::kOk;
+}
+
+bool parse_key_hex(const char* text, std::size_t n, Key& out) {
+  std::size_t b = 0, e = n;
+  while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
+  if (e - b != 2 * kKeyBytes) return false;
+  auto nibble = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  Key k{};
+  for (std::size_t i = 0; i < kKeyBytes; ++i) {
+    const int hi = nibble(text[b + 2 * i]), lo = nibble(text[b + 2 * i + 1]);
+    if (hi < 0 || lo < 0) return false;
+    k[i] = static_cast<std::uint8_t>(hi << 4 | lo);
+  }
+  out = k;
+  return true;
+}
+
+}  // namespace ntrfc::hal::master_udp

@@ -1,0 +1,182 @@
+// The master link over UDP (issue 16): the datagram layout, authentication under the pre-shared
+// key (every single-bit change refused, a wrong key refused), and the board's device against a
+// station over real loopback UDP sockets: commands taken in order; replays, stale and forged
+// datagrams, malformed ones and datagrams from another address dropped and counted without ever
+// changing the command; the timeouts, the emergency stop and the reset; force reflection back.
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "ntrfc/hal/master_link_udp.hpp"
+#include "ntrfc/hal/net/udp.hpp"
+#include "../support/udp_loopback.hpp"
+
+using namespace ntrfc;
+using namespace ntrfc::hal;
+using namespace ntrfc::hal::master_udp;
+
+namespace {
+
+Key key_of(std::uint8_t base) {
+  Key k;
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = static_cast<std::uint8_t>(base + 7 * i);
+  return k;
+}
+
+TEST(MasterUdp, CommandLayoutAndItsTag) {
+  ASSERT_TRUE(available());
+  const Key key = key_of(1);
+  Command c;
+  c.seq = 0x0102030405060708ull;
+  c.counts = {1, -1, 300, -300, 32767, -32768};
+  c.flags = master_link::kEstopBit;
+  const auto b = encode(key, c);
+  ASSERT_EQ(b.size(), 57u);
+  EXPECT_EQ(b[0], 'N');
+  EXPECT_EQ(b[1], 'M');
+  EXPECT_EQ(b[2], 1);
+  EXPECT_EQ(b[3], 1);
+  EXPECT_EQ(b[4], 0x01);
+  EXPECT_EQ(b[11], 0x08);
+  EXPECT_EQ(b[12], 0x00);
+  EXPECT_EQ(b[13], 0x01);  // vx = 1, big-endian
+  EXPECT_EQ(b[14], 0xFF);
+  EXPECT_EQ(b[15], 0xFF);  // vy = -1
+  EXPECT_EQ(b[24], 0x01);  // flags
+  Command back;
+  ASSERT_EQ(decode(key, b.data(), b.size(), back), Verdict::kOk);
+  EXPECT_EQ(back.seq, c.seq);
+  EXPECT_EQ(back.counts, c.counts);
+  EXPECT_EQ(back.flags, c.flags);
+  // Every single-bit change of the datagram is refused: the tag covers every byte before it.
+  int refused = 0;
+  for (std::size_t i = 0; i < b.size(); ++i)
+    for (int bit = 0; bit < 8; ++bit) {
+      auto m = b;
+      m[i] = static_cast<std::uint8_t>(m[i] ^ (1 << bit));
+      Command x;
+      refused += decode(key, m.data(), m.size(), x) != Verdict::kOk;
+    }
+  EXPECT_EQ(refused, 57 * 8);
+  Command x;
+  EXPECT_EQ(decode(key_of(2), b.data(), b.size(), x), Verdict::kForged);  // another key
+  EXPECT_EQ(decode(key, b.data(), b.size() - 1, x), Verdict::kMalformed);
+  const auto r = encode(key, Reflection{5, {1, 2, 3}});
+  EXPECT_EQ(decode(key, r.data(), r.size(), x), Verdict::kMalformed);  // a reflection is no command
+  Reflection rr;
+  ASSERT_EQ(decode(key, r.data(), r.size(), rr), Verdict::kOk);
+  EXPECT_EQ(rr.counts[2], 3);
+}
+
+TEST(MasterUdp, KeysAreSixtyFourHexDigits) {
+  Key k;
+  const std::string good = "  00112233445566778899aabbccddeeff00112233445566778899AABBCCDDEEFF\n";
+  ASSERT_TRUE(parse_key_hex(good.data(), good.size(), k));
+  EXPECT_EQ(k[1], 0x11);
+  EXPECT_EQ(k[31], 0xFF);
+  for (const std::string& bad : {std::string(63, 'a'), std::string(65, 'a'), std::string(62, 'a') + "zz", std::string("")})
+    EXPECT_FALSE(parse_key_hex(bad.data(), bad.size(), k)) << bad;
+}
+
+using Link = ntrfc::test::UdpLoopback;  // .board, .device (the station)
+
+Command cmd(std::uint64_t seq, std::int16_t vx, std::uint8_t flags = 0) {
+  Command c;
+  c.seq = seq;
+  c.counts = {vx, 0, 0, 0, 0, static_cast<std::int16_t>(-vx)};
+  c.flags = flags;
+  return c;
+}
+
+// A forged, replayed, stale, malformed or foreign datagram never changes the command.
+TEST(MasterUdpDevice, OnlyTheStationsFreshAuthenticDatagramsCount) {
+  Link net;
+  const Key key = key_of(3);
+  MasterLinkUdpDevice<double> dev(net.board, key, 20, 0, 1e-4);
+  Cartesian<double, 6> x;
+  EXPECT_EQ(dev.read_rate(x), DeviceStatus::kStale);
+  auto send = [&](const Command& c, const Key& k) {
+    const auto b = encode(k, c);
+    ASSERT_TRUE(net.device.send(b.data(), b.size()));
+  };
+  send(cmd(1000, 250), key);
+  ASSERT_EQ(dev.read_rate(x), DeviceStatus::kOk);
+  EXPECT_NEAR(x(0), 0.025, 1e-12);
+  EXPECT_NEAR(x(5), -0.025, 1e-12);
+  const auto honest_1001 = encode(key, cmd(1001, 100));
+  ASSERT_TRUE(net.device.send(honest_1001.data(), honest_1001.size()));
+  dev.read_rate(x);
+  EXPECT_NEAR(x(0), 0.01, 1e-12);
+
+  // Now everything that must not count, one tick's worth.
+  ASSERT_TRUE(net.device.send(honest_1001.data(), honest_1001.size()));  // a replay
+  send(cmd(900, 3000), key);                                           // stale: authentic but old
+  send(cmd(1001, 3000), key);                                          // the same sequence again
+  send(cmd(5000, 3000), key_of(9));                                    // forged: another key
+  auto tampered = encode(key, cmd(1002, 100));
+  tampered[13] = 0x7F;                                                 // the rate changed in flight
+  ASSERT_TRUE(net.device.send(tampered.data(), tampered.size()));
+  const std::uint8_t junk[12] = {'N', 'M', 1, 1};
+  ASSERT_TRUE(net.device.send(junk, sizeof junk));                   // malformed
+  UdpLink intruder;
+  ASSERT_EQ(intruder.open("127.0.0.1", 0, "127.0.0.1", net.board.local_port()), "");
+  const auto from_elsewhere = encode(key, cmd(6000, 3000));            // authentic, from another address
+  ASSERT_TRUE(intruder.send(from_elsewhere.data(), from_elsewhere.size()));
+  EXPECT_EQ(dev.read_rate(x), DeviceStatus::kOk);
+  EXPECT_NEAR(x(0), 0.01, 1e-12);  // unchanged
+  EXPECT_EQ(dev.commands(), 2u);
+  EXPECT_EQ(dev.replayed(), 3u);
+  EXPECT_EQ(dev.forged(), 2u);
+  EXPECT_EQ(dev.malformed(), 1u);
+  EXPECT_EQ(net.board.foreign(), 1u);
+
+  // The next fresh command counts; then silence is a lost link after the timeout.
+  send(cmd(1002, -40), key);
+  dev.read_rate(x);
+  EXPECT_NEAR(x(0), -0.004, 1e-12);
+  for (int k = 0; k < 19; ++k) EXPECT_EQ(dev.read_rate(x), DeviceStatus::kOk) << k;  // 20 ticks with the fresh one
+  EXPECT_EQ(dev.read_rate(x), DeviceStatus::kFault);
+}
+
+TEST(MasterUdpDevice, StationControlAndForceReflection) {
+  Link net;
+  const Key key = key_of(4);
+  MasterLinkUdpDevice<float> dev(net.board, key, 20, 5, 1e-4);
+  Cartesian<float, 6> x;
+  dev.read_rate(x);
+  EXPECT_TRUE(dev.estop());  // nothing heard: the emergency stop
+  auto send = [&](const Command& c) {
+    const auto b = encode(key, c);
+    ASSERT_TRUE(net.device.send(b.data(), b.size()));
+  };
+  send(cmd(1, 0));
+  dev.read_rate(x);
+  EXPECT_FALSE(dev.estop());
+  send(cmd(2, 0, master_link::kEstopBit));
+  dev.read_rate(x);
+  EXPECT_TRUE(dev.estop());
+  send(cmd(3, 0, master_link::kResetBit));
+  send(cmd(3, 0, master_link::kResetBit));  // the same datagram again: one reset
+  dev.read_rate(x);
+  EXPECT_FALSE(dev.estop());
+  EXPECT_EQ(dev.reset_requests(), 1u);
+  for (int k = 0; k < 5; ++k) dev.read_rate(x);
+  EXPECT_TRUE(dev.estop());  // silent beyond the control timeout
+
+  Cartesian<float, 6> F = Cartesian<float, 6>::Zero();
+  F << 12.34f, -5.0f, 0.0f, 1.0f, 2.0f, 3.0f;
+  ASSERT_TRUE(dev.write_reflection(F));
+  std::array<std::uint8_t, kReflectBytes + 1> buf{};
+  const long n = net.device.receive(buf.data(), buf.size());
+  ASSERT_EQ(n, static_cast<long>(kReflectBytes));
+  Reflection r;
+  ASSERT_EQ(decode(key, buf.data(), static_cast<std::size_t>(n), r), Verdict::kOk);
+  EXPECT_EQ(r.counts[0], 1234);
+  EXPECT_EQ(r.counts[1], -500);
+  EXPECT_EQ(r.seq, 1u);
+  EXPECT_EQ(decode(key_of(5), buf.data(), static_cast<std::size_t>(n), r), Verdict::kForged);
+}
+
+}  // namespace
