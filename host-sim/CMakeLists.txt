@@ -18,6 +18,10 @@ target_compile_options(ntrfc_sim PRIVATE -Wall -Wextra -Wshadow)
 # and the board's tests.
 add_library(ntrfc_station STATIC src/station_1p.cpp)
 target_link_libraries(ntrfc_station PUBLIC ntrfc_sim ntrfc::udp)  # UDP: the Net F/T emulator's socket
+if(TARGET ntrfc::master_udp)  # the stations speak the master link over UDP too (host builds with libsodium)
+  target_link_libraries(ntrfc_station PUBLIC ntrfc::master_udp)
+  target_compile_definitions(ntrfc_station PUBLIC NTRFC_HAVE_MASTER_UDP=1)
+endif()
 target_compile_options(ntrfc_station PRIVATE -Wall -Wextra -Wshadow)
 
 # The desktop's programs; a cross build (the aarch64 board) needs only the library, for its tests.

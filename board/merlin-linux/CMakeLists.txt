@@ -18,4 +18,8 @@ if(TARGET ntrfc::config_eds)  # the drives' EDS files checked at start (host bui
   target_link_libraries(ntrfc-board PRIVATE ntrfc::config_eds)
   target_compile_definitions(ntrfc-board PRIVATE NTRFC_HAVE_EDS=1)
 endif()
+if(TARGET ntrfc::master_udp)  # master.transport = "udp" (host builds with libsodium)
+  target_link_libraries(ntrfc-board PRIVATE ntrfc::master_udp)
+  target_compile_definitions(ntrfc-board PRIVATE NTRFC_HAVE_MASTER_UDP=1)
+endif()
 target_compile_options(ntrfc-board PRIVATE -Wall -Wextra -Wshadow)

@@ -2,7 +2,6 @@
 
 #include <sodium.h>
 
-#include <cctype>
 #include <cstring>
 
 namespace ntrfc::hal::master_udp {
@@ -77,27 +76,6 @@ Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Reflection&
   out.seq = seq_of(p);
   for (int i = 0; i < 3; ++i) out.counts[static_cast<std::size_t>(i)] = get16(p + kHeaderBytes + 2 * i);
   return Verdict::kOk;
-}
-
-bool parse_key_hex(const char* text, std::size_t n, Key& out) {
-  std::size_t b = 0, e = n;
-  while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
-  if (e - b != 2 * kKeyBytes) return false;
-  auto nibble = [](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  };
-  Key k{};
-  for (std::size_t i = 0; i < kKeyBytes; ++i) {
-    const int hi = nibble(text[b + 2 * i]), lo = nibble(text[b + 2 * i + 1]);
-    if (hi < 0 || lo < 0) return false;
-    k[i] = static_cast<std::uint8_t>(hi << 4 | lo);
-  }
-  out = k;
-  return true;
 }
 
 }  // namespace ntrfc::hal::master_udp

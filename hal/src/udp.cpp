@@ -89,4 +89,11 @@ long UdpLink::receive(std::uint8_t* buf, std::size_t capacity) {
   return -1;
 }
 
+std::string open_loopback_pair(UdpLink& board, UdpLink& device) {
+  std::string why = device.open("127.0.0.1", 0, "127.0.0.1", 9);  // the peer set once the board's port is known
+  if (why.empty()) why = board.open("127.0.0.1", 0, "127.0.0.1", device.local_port());
+  if (why.empty()) why = device.set_peer("127.0.0.1", board.local_port());
+  return why;
+}
+
 }  // namespace ntrfc::hal

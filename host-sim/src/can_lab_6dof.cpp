@@ -50,6 +50,13 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   c.ft_bus = layout.ft_bus;
   c.ft_base_id = layout.ft_base_id;
   c.ft_calibration_from_bus = true;
+  c.master_transport = layout.master_transport;
+  c.master_station_address = layout.master_station_address;
+  c.master_station_port = layout.master_station_port;
+  c.master_local_address = layout.master_local_address;
+  c.master_local_port = layout.master_local_port;
+  c.master_key_file = layout.master_key_file;
+  c.master_key = layout.master_key;
   c.master_bus = layout.master_bus;
   c.master_base_id = layout.master_base_id;
   c.master_station_rate_hz = layout.master_station_rate_hz;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "ntrfc/hal/master_link.hpp"
+#include "ntrfc/sim/station_udp.hpp"
 
 namespace ntrfc::sim {
 
@@ -44,6 +45,13 @@ void Station1P::poll() {
   while (syncs_seen_ < drive_.syncs()) {
     ++syncs_seen_;
     on_sync();
+  }
+  if (buses_.master_net) {  // master.transport = "udp": authenticated reflections
+    Vec3<double> F;
+    while (receive_reflection(*buses_.master_net, board_.master_key, F)) {
+      ++reflections_;
+      last_reflection_N_ = F(board_.master_axis < 3 ? board_.master_axis : 0);
+    }
   }
   hal::CanFrame f;
   while (buses_.master.receive(f)) {
@@ -88,7 +96,7 @@ void Station1P::on_sync() {
 }
 
 void Station1P::send_command() {
-  if (board_.master_station_control && !control_silent_) {
+  if (!buses_.master_net && board_.master_station_control && !control_silent_) {
     namespace ml = hal::master_link;
     const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
     buses_.master.send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
@@ -99,6 +107,12 @@ void Station1P::send_command() {
   const double rate = scenario_.op.at(t_s());
   if (board_.master_axis < 3) lin[board_.master_axis] = rate;
   else ang[board_.master_axis - 3] = rate;
+  if (buses_.master_net) {  // master.transport = "udp": one authenticated datagram
+    send_command_udp(*buses_.master_net, board_, udp_seq_, lin, ang, estop_, reset_pending_);
+    reset_pending_ = false;
+    ++seq_count_;
+    return;
+  }
   buses_.master.send(hal::master_link::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
   buses_.master.send(hal::master_link::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
   ++seq_;

@@ -5,6 +5,7 @@
 
 #include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/sim/station_1p.hpp"
+#include "ntrfc/sim/station_udp.hpp"
 
 namespace ntrfc::sim {
 
@@ -64,6 +65,16 @@ void Station6::poll() {
   while (syncs_seen_ < syncs) {
     ++syncs_seen_;
     on_sync();
+  }
+  if (buses_.master_net) {  // master.transport = "udp": authenticated reflections
+    Vec3<double> F;
+    while (receive_reflection(*buses_.master_net, board_.master_key, F)) {
+      ++reflections_;
+      reflection_N_ = F;
+      Cartesian<double, 6> W = Cartesian<double, 6>::Zero();
+      W.head<3>() = F;
+      master_.write_reflection(W);
+    }
   }
   hal::CanFrame f;
   while (buses_.master->receive(f)) {
@@ -128,7 +139,7 @@ void Station6::on_sync() {
 
 void Station6::send_command() {
   namespace ml = hal::master_link;
-  if (board_.master_station_control && !control_silent_) {
+  if (!buses_.master_net && board_.master_station_control && !control_silent_) {
     const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
     buses_.master->send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
     reset_pending_ = false;
@@ -137,6 +148,12 @@ void Station6::send_command() {
   Cartesian<double, 6> twist;
   master_.read_rate(twist);
   const double lin[3] = {twist(0), twist(1), twist(2)}, ang[3] = {twist(3), twist(4), twist(5)};
+  if (buses_.master_net) {  // master.transport = "udp": one authenticated datagram
+    send_command_udp(*buses_.master_net, board_, udp_seq_, lin, ang, estop_, reset_pending_);
+    reset_pending_ = false;
+    ++commands_;
+    return;
+  }
   buses_.master->send(ml::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
   buses_.master->send(ml::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
   ++seq_;

@@ -14,6 +14,10 @@
 #include "ntrfc/board/can_board.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/net/udp.hpp"
+#if NTRFC_HAVE_MASTER_UDP
+#include "ntrfc/hal/master_link_udp.hpp"
+#endif
+#include <optional>
 #include "ntrfc/sim/station_1p.hpp"
 
 namespace ntrfc::test {
@@ -29,6 +33,10 @@ struct Lab1P {
   std::array<Bus, 4> buses;  ///< [i]: the config's bus i
   Bus::Endpoint b_amps, b_ft, b_master, s_drive, s_ft, s_master;
   hal::UdpLink b_net, s_net;  ///< ft.kind = "netft": the board's and the sensor's sockets on loopback
+  hal::UdpLink b_master_net, s_master_net;  ///< master.transport = "udp": the board's and the station's
+#if NTRFC_HAVE_MASTER_UDP
+  std::optional<hal::master_udp::MasterLinkUdpDevice<double>> master_udp;  ///< the board's master device
+#endif
   hal::ManualClock clock;  ///< the board's time: one control period a tick
   std::unique_ptr<board::Board1P> board;
   std::unique_ptr<sim::Station1P> station;
@@ -53,12 +61,19 @@ struct Lab1P {
     board::Board1P::Buses bb{b_amps, b_ft, b_master};
     sim::Station1P::Buses sb{s_drive, s_ft, s_master};
     if (!cfg.ft_on_can()) {  // the Net F/T emulator on loopback UDP, any free ports
-      EXPECT_EQ(s_net.open("127.0.0.1", 0, "127.0.0.1", 9), "");
-      EXPECT_EQ(b_net.open("127.0.0.1", 0, "127.0.0.1", s_net.local_port()), "");
-      EXPECT_EQ(s_net.set_peer("127.0.0.1", b_net.local_port()), "");
+      EXPECT_EQ(hal::open_loopback_pair(b_net, s_net), "");
       bb.ft_net = &b_net;
       sb.ft_net = &s_net;
     }
+#if NTRFC_HAVE_MASTER_UDP
+    if (!cfg.master_on_can()) {  // the station on loopback UDP, any free ports
+      EXPECT_EQ(hal::open_loopback_pair(b_master_net, s_master_net), "");
+      master_udp.emplace(b_master_net, cfg.master_key, cfg.master_timeout_ticks(), cfg.master_control_timeout_ticks(),
+                         cfg.master_rate_lsb);
+      bb.master_device = &*master_udp;
+      sb.master_net = &s_master_net;
+    }
+#endif
     board = std::make_unique<board::Board1P>(cfg, bb, clock, faults);
     station = std::make_unique<sim::Station1P>(cfg, scenario, sb);
   }

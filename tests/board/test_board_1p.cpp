@@ -267,3 +267,81 @@ TEST(BoardConfig, TheNetFtSensorsFieldsAreChecked) {
   // The base id that clashes with node 1's CANopen frames on the Net CAN board is no clash here.
   EXPECT_TRUE(with("ft.base_id=0x18").ok);
 }
+
+#if NTRFC_HAVE_MASTER_UDP
+// The operator's side over Ethernet (issue 16): the Net F/T over UDP and the master link over
+// UDP, every datagram authenticated under the key of tests/data/master_test.key. The 1P scenario
+// settles on the same force as over CAN; then forged (another key), stale (an old sequence) and
+// foreign (another address) datagrams commanding 50x the rate arrive for a second beside the
+// station's own: none is taken, the command and the force stay the station's.
+TEST(Board1P, OverEthernetForgedStaleAndForeignDatagramsNeverMoveTheArm) {
+  const std::string key = std::string(NTRFC_SOURCE_DIR) + "/tests/data/master_test.key";
+  Lab lab({"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000", "master.transport=\"udp\"",
+           "master.key_file=\"" + key + "\""});
+  ASSERT_TRUE(lab.master_udp.has_value());
+  ASSERT_GE(lab.run_until(board::BoardPhase::kRunning, 2000), 0) << lab.board->fault_reason();
+  for (int i = 0; i < 8000; ++i) {
+    lab.tick();
+    ASSERT_NE(lab.board->phase(), board::BoardPhase::kFault) << lab.board->fault_reason() << " at " << i;
+  }
+  const double expected = lab.scenario.op.rate_mps / lab.cfg.k_F[0];
+  const double before = lab.board->mean_F_M(500);
+  EXPECT_NEAR(before, expected, 0.03 * std::fabs(expected));
+  const std::uint32_t taken = lab.master_udp->commands();
+  EXPECT_GT(taken, 7900u);
+
+  namespace mu = hal::master_udp;
+  mu::Key wrong = lab.cfg.master_key;
+  wrong[0] ^= 0x5A;
+  hal::UdpLink intruder;
+  ASSERT_EQ(intruder.open("127.0.0.1", 0, "127.0.0.1", lab.b_master_net.local_port()), "");
+  mu::Command evil;
+  evil.counts = {5000, 0, 0, 0, 0, 0};  // 50x the scenario's 0.1 m/s at 1e-4 per count
+  for (int i = 0; i < 1000; ++i) {
+    evil.seq = ~0ull - 1000 + static_cast<std::uint64_t>(i);  // above anything the station sent
+    const auto forged = mu::encode(wrong, evil);
+    lab.s_master_net.send(forged.data(), forged.size());  // from the station's own address
+    mu::Command stale = evil;
+    stale.seq = 1000 + static_cast<std::uint64_t>(i);  // authentic, long before the station's clock
+    const auto old = mu::encode(lab.cfg.master_key, stale);
+    lab.s_master_net.send(old.data(), old.size());
+    const auto foreign = mu::encode(lab.cfg.master_key, evil);  // authentic, from another address
+    intruder.send(foreign.data(), foreign.size());
+    lab.tick();
+    ASSERT_NE(lab.board->phase(), board::BoardPhase::kFault) << lab.board->fault_reason();
+    ASSERT_NEAR(lab.board->xdot_C(), lab.scenario.op.rate_mps, 1e-4) << "at " << i;
+  }
+  EXPECT_EQ(lab.master_udp->forged(), 1000u);
+  EXPECT_EQ(lab.master_udp->replayed(), 1000u);
+  EXPECT_EQ(lab.b_master_net.foreign(), 1000u);
+  EXPECT_GT(lab.master_udp->commands(), taken + 900);
+  const double after = lab.board->mean_F_M(500);
+  EXPECT_NEAR(after, before, 0.002 * std::fabs(before));
+  EXPECT_GT(lab.station->reflections(), 8000u);  // authenticated reflections reached the station
+  std::printf("over Ethernet: steady force %.4f N before, %.4f N after 1000 forged, 1000 stale and 1000 foreign datagrams "
+              "(v/k_F %.4f N)\n", before, after, expected);
+}
+
+TEST(BoardConfig, TheUdpMasterLinksKeyIsChecked) {
+  const std::string dir = std::string(NTRFC_SOURCE_DIR) + "/tests/data/";
+  auto load = [&](std::vector<std::string> o) {
+    o.insert(o.begin(), "master.transport=\"udp\"");
+    return config::load_board_config(kConfig, o);
+  };
+  const auto good = load({"master.key_file=\"" + dir + "master_test.key\""});
+  ASSERT_TRUE(good.ok) << good.error;
+  EXPECT_EQ(good.config.master_key[1], 0x01);
+  EXPECT_EQ(good.config.master_key[31], 0x1F);
+  for (const auto& [o, expect] : {std::pair<std::string, std::string>{"master.station_address=\"10.0.0\"", "master.station_address: \"10.0.0\" is not a dotted IPv4 address"},
+                                  {"master.key_file=\"" + dir + "none.key\"", "master.key_file: " + dir + "none.key: cannot read the file"},
+                                  {"master.key_file=\"" + dir + "urdf/folded_7dof.urdf\"", "master.key_file: " + dir + "urdf/folded_7dof.urdf: not a key (64 hexadecimal digits on one line)"}}) {
+    const auto r = load({o, "master.key_file=\"" + dir + "master_test.key\""});
+    const auto r2 = o.rfind("master.key_file", 0) == 0 ? load({o}) : r;
+    EXPECT_FALSE(r2.ok) << o;
+    EXPECT_NE(r2.error.find(expect), std::string::npos) << o << " -> " << r2.error;
+    EXPECT_EQ(r2.error.find('\n'), std::string::npos);
+  }
+  const auto missing = load({});
+  EXPECT_NE(missing.error.find("master.key_file: missing"), std::string::npos) << missing.error;
+}
+#endif

@@ -343,3 +343,29 @@ TEST(Sim6OverCan, TheCornerWithTheNetFtSensorOverUdp) {
               a.F_ss_N[1] / kNewtonPerLbf, a.F_ss_N[2] / kNewtonPerLbf,
               static_cast<unsigned long long>(b.ft_records));
 }
+
+#if NTRFC_HAVE_MASTER_UDP
+// The corner with the operator's side over Ethernet (issue 16): the Net F/T over UDP and the
+// master link over UDP, authenticated, the drives on CAN. The CAN run's steady forces within 1%,
+// every station command taken, force reflection back to the station.
+TEST(Sim6OverCan, TheCornerWithTheSensorAndTheMasterLinkOverEthernet) {
+  const config::BoardConfig can = layout("merlin_3bus.toml");
+  const config::BoardConfig eth = layout(
+      "merlin_3bus.toml", {"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000", "master.transport=\"udp\"",
+                           "master.key_file=\"" + kSrc + "/tests/data/master_test.key\""});
+  const Scenario6 s = scenario("6dof_corner.toml");
+  const Summary6 a = run_6dof_can(s, can), b = run_6dof_can(s, eth);
+  ASSERT_EQ(b.error, "");
+  ASSERT_TRUE(b.ok) << b.supervisor_reason;
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_LT(rel(b.F_ss_N[k], a.F_ss_N[k]), 0.01) << "axis " << k << ": " << b.F_ss_N[k] << " vs " << a.F_ss_N[k];
+    EXPECT_LT(rel(b.F_ss_N[k], b.F_theory_N[k]), 0.03) << "axis " << k;
+  }
+  EXPECT_EQ(b.held_ticks, 0);
+  EXPECT_GT(b.ft_records, static_cast<std::uint64_t>(b.ticks) - 5);
+  EXPECT_LT(b.reflection_err_N, 0.02);  // reflection reached the station (0.01 N per count)
+  std::printf("corner over Ethernet (Net F/T and master link on UDP): F_ss {%.3f, %.3f, %.3f} lbf (all CAN {%.3f, %.3f, %.3f})\n",
+              b.F_ss_N[0] / kNewtonPerLbf, b.F_ss_N[1] / kNewtonPerLbf, b.F_ss_N[2] / kNewtonPerLbf, a.F_ss_N[0] / kNewtonPerLbf,
+              a.F_ss_N[1] / kNewtonPerLbf, a.F_ss_N[2] / kNewtonPerLbf);
+}
+#endif

@@ -10,11 +10,7 @@ namespace ntrfc::test {
 
 struct UdpLoopback {
   hal::UdpLink board, device;
-  UdpLoopback() {
-    EXPECT_EQ(device.open("127.0.0.1", 0, "127.0.0.1", 9), "");
-    EXPECT_EQ(board.open("127.0.0.1", 0, "127.0.0.1", device.local_port()), "");
-    EXPECT_EQ(device.set_peer("127.0.0.1", board.local_port()), "");
-  }
+  UdpLoopback() { EXPECT_EQ(hal::open_loopback_pair(board, device), ""); }
 };
 
 }  // namespace ntrfc::test

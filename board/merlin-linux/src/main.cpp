@@ -43,6 +43,9 @@
 #include "ntrfc/hal/can/log.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/net/udp.hpp"
+#if NTRFC_HAVE_MASTER_UDP
+#include "ntrfc/hal/master_link_udp.hpp"
+#endif
 #include "ntrfc/hal/clock.hpp"
 
 namespace {
@@ -250,7 +253,22 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  opens.push_back({&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"});
+  if (cfg.master_on_can()) opens.push_back({&master_bus, cfg.master_bus_index(), board::master_filters(cfg), "master link"});
+  // master.transport = "udp": authenticated datagrams to and from the station's address only.
+  hal::UdpLink master_net;
+  if (!cfg.master_on_can()) {
+#if NTRFC_HAVE_MASTER_UDP
+    const std::string err = master_net.open(cfg.master_local_address, static_cast<std::uint16_t>(cfg.master_local_port),
+                                            cfg.master_station_address, static_cast<std::uint16_t>(cfg.master_station_port));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-board: master link (udp): %s\n", err.c_str());
+      return 1;
+    }
+#else
+    std::fprintf(stderr, "ntrfc-board: %s: master.transport: \"udp\" needs libsodium, which this build has not\n", cfg.source.c_str());
+    return 2;
+#endif
+  }
   for (auto& o : opens) {
     const config::BusConfig& bus = cfg.buses[static_cast<std::size_t>(o.bus_index)];
     const std::string err = o.bus->open(bus.interface, bus.rcvbuf_bytes);
@@ -290,7 +308,7 @@ int main(int argc, char** argv) {
   for (const Open& o : opens)
     if (o.bus != &ft_bus && o.bus != &master_bus) amps_dev[static_cast<std::size_t>(o.bus_index)] = device(*o.bus, o.bus_index);
   hal::CanBus* ft_dev = cfg.ft_on_can() ? device(ft_bus, cfg.ft_bus_index()) : nullptr;
-  hal::CanBus* master_dev = device(master_bus, cfg.master_bus_index());
+  hal::CanBus* master_dev = cfg.master_on_can() ? device(master_bus, cfg.master_bus_index()) : nullptr;
 
   // Real-time set-up: each step says what it could not do, and the board goes on.
   if (cfg.lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
@@ -317,6 +335,11 @@ int main(int argc, char** argv) {
     buses.ft = ft_dev;
     buses.master = master_dev;
     buses.ft_net = cfg.ft_on_can() ? nullptr : &ft_net;
+#if NTRFC_HAVE_MASTER_UDP
+    hal::master_udp::MasterLinkUdpDevice<double> master_udp(
+        master_net, cfg.master_key, cfg.master_timeout_ticks(), cfg.master_control_timeout_ticks(), cfg.master_rate_lsb);
+    if (!cfg.master_on_can()) buses.master_device = &master_udp;
+#endif
     return run_board<Board>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
   };
   if (cfg.joint_count() == 1) return run(static_cast<board::Board1P*>(nullptr));

@@ -5,10 +5,12 @@
 #include <cmath>
 
 #include "ntrfc/config/bus_load.hpp"
+#include "ntrfc/hal/net/psk.hpp"
 #if NTRFC_HAVE_URDF
 #include "ntrfc/config/urdf_arm.hpp"
 #endif
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <utility>
@@ -73,6 +75,20 @@ std::string load_urdf_model(const std::string& config_path, const char* sec, con
   return s + ".urdf: this build has no URDF reader (liburdfdom is the build machine's): compile the chain in with "
              "tools/ntrfc urdf2hpp, or run the host build";
 #endif
+}
+
+std::string load_master_key(BoardConfig& c) {
+  if (c.master_on_can() || c.master_key_file.empty()) return "";  // validate() names a missing one
+  const std::string path = relative_to(c.source, c.master_key_file);
+  std::ifstream in(path);
+  char text[256];
+  in.read(text, sizeof text);
+  const std::streamsize n = in.gcount();
+  if (!in.eof() && !in) return "master.key_file: " + path + ": cannot read the file";
+  if (n == 0 && !in.eof()) return "master.key_file: " + path + ": cannot read the file";
+  if (!hal::parse_key_hex(text, static_cast<std::size_t>(n), c.master_key))
+    return "master.key_file: " + path + ": not a key (64 hexadecimal digits on one line)";
+  return "";
 }
 
 std::string load_board_urdf(BoardConfig& c) {
@@ -181,8 +197,29 @@ void BoardConfig::fill_from_arm() {
 
 namespace {
 
+// Four dot-separated groups of one to three digits.
+bool is_dotted_ipv4(const std::string& s) {
+  int parts = 0, digits = 0;
+  for (char ch : s) {
+    if (ch == '.') {
+      if (digits == 0) return false;
+      ++parts;
+      digits = 0;
+    } else if (!std::isdigit(static_cast<unsigned char>(ch)) || ++digits > 3) {
+      return false;
+    }
+  }
+  return parts == 3 && digits > 0;
+}
+
 std::string validate(const BoardConfig& c) {
   if (!(c.null_space_margin_rad < c.null_space_zone_rad)) return "ntrfc.null_space_margin: must be less than ntrfc.null_space_zone";
+  if (!c.master_on_can()) {
+    for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"master.station_address", &c.master_station_address},
+                                     {"master.local_address", &c.master_local_address}})
+      if (!is_dotted_ipv4(*value)) return std::string(key) + ": \"" + *value + "\" is not a dotted IPv4 address";
+    if (c.master_key_file.empty()) return "master.key_file: missing (master.transport = \"udp\" authenticates every datagram with it)";
+  }
   if (c.buses.empty()) return "bus: at least one [[bus]] table is needed (name, interface)";
   for (std::size_t b = 0; b < c.buses.size(); ++b) {
     const std::string sec = "bus[" + std::to_string(b) + "]";
@@ -243,22 +280,9 @@ std::string validate(const BoardConfig& c) {
     return "ntrfc.lpf_cutoff_hz: must be below half the control rate (" + fmt(c.control_rate_hz / 2) + " Hz)";
   if (!c.ft_on_can()) {
     // RDT streams counts: the counts per unit are the sensor's configuration, given here.
-    for (const std::string* a : {&c.ft_address, &c.ft_local_address}) {
-      const std::string& s = *a;
-      int parts = 0, digits = 0;
-      bool ok = !s.empty();
-      for (char ch : s) {
-        if (ch == '.') {
-          ok = ok && digits > 0;
-          ++parts;
-          digits = 0;
-        } else {
-          ok = ok && std::isdigit(static_cast<unsigned char>(ch)) && ++digits <= 3;
-        }
-      }
-      if (!ok || parts != 3 || digits == 0)
-        return std::string(a == &c.ft_address ? "ft.address" : "ft.local_address") + ": \"" + s + "\" is not a dotted IPv4 address";
-    }
+    for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"ft.address", &c.ft_address},
+                                     {"ft.local_address", &c.ft_local_address}})
+      if (!is_dotted_ipv4(*value)) return std::string(key) + ": \"" + *value + "\" is not a dotted IPv4 address";
   } else if (!c.ft_calibration_from_bus) {
     for (double v : c.ft_matrix)
       if (std::isnan(v)) return "ft.matrix: missing (ft.calibration = \"config\" needs the 36 elements)";
@@ -266,7 +290,7 @@ std::string validate(const BoardConfig& c) {
   // Identifier clashes between the devices on one bus.
   const std::uint32_t ft_lo = static_cast<std::uint32_t>(c.ft_base_id) << 4, ft_hi = ft_lo + 0xF;
   const std::uint32_t master_frames = c.master_station_control ? 4 : 3;
-  const bool ft_with_master = c.ft_on_can() && c.ft_bus_index() == c.master_bus_index();
+  const bool ft_with_master = c.ft_on_can() && c.master_on_can() && c.ft_bus_index() == c.master_bus_index();
   auto in_ft = [&](std::uint32_t id) { return id >= ft_lo && id <= ft_hi; };
   auto in_master = [&](std::uint32_t id) { return id >= c.master_base_id && id < c.master_base_id + master_frames; };
   if (ft_with_master)
@@ -281,7 +305,7 @@ std::string validate(const BoardConfig& c) {
       const std::string clash = " CANopen identifier " + hex(id) + " of node " + std::to_string(c.joints[j].node) + " on the same bus";
       if (c.ft_on_can() && bus == c.ft_bus_index() && in_ft(id))
         return "ft.base_id: its frames (" + hex(ft_lo) + ".." + hex(ft_hi) + ") include the" + clash;
-      if (bus == c.master_bus_index() && in_master(id))
+      if (c.master_on_can() && bus == c.master_bus_index() && in_master(id))
         return "master.base_id: its frames (" + hex(c.master_base_id) + "..+" + std::to_string(master_frames - 1) + ") include the" + clash;
     }
   }
@@ -371,6 +395,14 @@ Schema<BoardConfig> make_schema() {
   s.flag("ft", "tare", &C::ft_tare, "take the first reading as the zero").required = true;
   s.integer("ft", "tare_ticks", &C::ft_tare_ticks, 0, 10000, "ticks",
             "with ft.tare: the controller averages this many readings at the start as the bias (0: the sensor's own tare, one reading)");
+  s.choice("master", "transport", &C::master_transport, {"can", "udp"},
+           "can: the master link's frames on master.bus; udp: authenticated datagrams to and from the station (master.key_file)");
+  s.text("master", "station_address", &C::master_station_address, "udp: the station's IPv4 address (only it is heard)");
+  s.integer("master", "station_port", &C::master_station_port, 1, 65535, "", "udp: the station's UDP port");
+  s.text("master", "local_address", &C::master_local_address, "udp: the board's IPv4 address to bind (0.0.0.0: any)");
+  s.integer("master", "local_port", &C::master_local_port, 0, 65535, "", "udp: the board's UDP port (0: any free one)");
+  s.text("master", "key_file", &C::master_key_file, "udp: the pre-shared key, 64 hexadecimal digits, relative to this file");
+  s.then([](C& c) -> std::string { return load_master_key(c); });
   s.text("master", "bus", &C::master_bus, "the bus the master link is on (a [[bus]] name)").default_note = "the first bus";
   s.integer("master", "base_id", &C::master_base_id, 0, 0x7FC, "", "master link identifiers base .. +2 (+3 with station control)")
       .required = true;

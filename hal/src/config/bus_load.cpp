@@ -65,7 +65,7 @@ std::vector<BusLoad> bus_loads(const BoardConfig& c) {
     if (c.ft_on_can() && c.ft_bus_index() == static_cast<int>(b))
       l.terms.push_back({"F/T: READ_SG + 2 replies",
                          static_cast<double>(worst_case_frame_bits(0) + worst_case_frame_bits(8) + worst_case_frame_bits(6))});
-    if (c.master_bus_index() == static_cast<int>(b)) {
+    if (c.master_on_can() && c.master_bus_index() == static_cast<int>(b)) {
       l.terms.push_back({"master link: RATE_LIN + RATE_ANG at " + rate_text(c.station_rate_hz()),
                          2 * worst_case_frame_bits(8) / ticks_per_station_cycle});
       if (c.master_reflect) l.terms.push_back({"master link: REFLECT_F", static_cast<double>(worst_case_frame_bits(8))});

@@ -111,6 +111,9 @@ class CanBoard {
     hal::CanBus* ft = nullptr;        ///< ft.kind = "netcan"
     hal::CanBus* master = nullptr;
     hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the link to the sensor's RDT port
+    /// master.transport = "udp": the master device to use instead of the CAN master link (the
+    /// board's composition makes it: hal/master_link_udp.hpp needs libsodium).
+    hal::MasterDevice<Scalar, 6>* master_device = nullptr;
     Buses() = default;
     /// One endpoint for every drive (one bus), one for the sensor, one for the master link.
     Buses(hal::CanBus& a, hal::CanBus& f, hal::CanBus& m) : ft(&f), master(&m) { amps.fill(&a); }
@@ -126,10 +129,10 @@ class CanBoard {
              config.ft_calibration_from_bus ? static_cast<std::uint16_t>(config.ticks(config.response_timeout_ms)) : 0),
         netft_(buses.ft_net ? *buses.ft_net : no_link_, static_cast<double>(config.ft_counts_per_force),
                static_cast<double>(config.ft_counts_per_torque), static_cast<std::uint16_t>(config.ft_stale_ticks)),
-        master6_(*buses.master, config.master_base_id, static_cast<std::uint16_t>(config.ticks(config.master_timeout_ms)),
-                 config.master_station_control ? static_cast<std::uint16_t>(config.ticks(config.master_control_timeout_ms)) : 0,
+        master6_(buses.master ? *buses.master : no_bus_, config.master_base_id, config.master_timeout_ticks(), config.master_control_timeout_ticks(),
                  config.master_rate_lsb),
-        front_(config.ft_on_can() ? static_cast<hal::ForceTorqueSensor<Scalar, 6>&>(ft6_) : netft_, master6_, config),
+        front_(config.ft_on_can() ? static_cast<hal::ForceTorqueSensor<Scalar, 6>&>(ft6_) : netft_,
+               buses.master_device ? *buses.master_device : static_cast<hal::MasterDevice<Scalar, 6>&>(master6_), config),
         faulty_(front_.master, front_.ft, amps_, &buses_, faults ? *faults : no_faults_),
         controller_(kinematics(config)),
         runtime_(controller_,

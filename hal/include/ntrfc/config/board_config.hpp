@@ -130,6 +130,23 @@ struct BoardConfig {
   int ft_tare_ticks = 0;            ///< > 0: the controller averages this many readings as the bias instead
 
   // [master]
+  /// The master link's transport: CAN frames on master.bus, or authenticated UDP datagrams to
+  /// and from the station (hal/master_link_udp.hpp; master.key_file holds the pre-shared key).
+  enum class MasterTransport { kCan = 0, kUdp };
+  MasterTransport master_transport = MasterTransport::kCan;
+  std::string master_station_address = "192.168.1.10";  ///< udp: the station's IPv4 address
+  int master_station_port = 49300;                       ///< udp: the station's port
+  std::string master_local_address = "0.0.0.0";         ///< udp: the board's address to bind
+  int master_local_port = 49300;                         ///< udp: the board's port (0: any)
+  std::string master_key_file;                           ///< udp: 64 hex digits, relative to the config
+  std::array<std::uint8_t, 32> master_key{};             ///< udp: read from master.key_file
+  bool master_on_can() const { return master_transport == MasterTransport::kCan; }
+  /// The master link's timeouts in control ticks: the command's, and the station control's (0:
+  /// no station control).
+  std::uint16_t master_timeout_ticks() const { return static_cast<std::uint16_t>(ticks(master_timeout_ms)); }
+  std::uint16_t master_control_timeout_ticks() const {
+    return master_station_control ? static_cast<std::uint16_t>(ticks(master_control_timeout_ms)) : 0;
+  }
   std::string master_bus;           ///< "": the first bus
   std::uint32_t master_base_id = 0x300;
   /// The station's cycle (Hz): RATE and CONTROL frames this often; 0: once a control period.
@@ -189,6 +206,9 @@ std::string load_urdf_model(const std::string& config_path, const char* sec, con
                             const std::string& base_link, const std::string& tip_link, const std::string& sensor_link,
                             const std::string& control_link, int max_dof, const char* what_runs_it,
                             std::shared_ptr<const ArmDescription>& out);
+
+/// master.transport = "udp": the key from master.key_file into master_key; "" or "master.key_file: reason".
+std::string load_master_key(BoardConfig& c);
 
 /// board.model = "urdf": the arm into `urdf_arm` (load_urdf_model; the board drives 6 or 7 joints).
 std::string load_board_urdf(BoardConfig& c);

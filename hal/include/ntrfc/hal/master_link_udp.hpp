@@ -29,6 +29,7 @@
 #include "ntrfc/hal/devices.hpp"
 #include "ntrfc/hal/master_link.hpp"
 #include "ntrfc/hal/net/datagram.hpp"
+#include "ntrfc/hal/net/psk.hpp"
 
 namespace ntrfc::hal::master_udp {
 
@@ -37,7 +38,8 @@ inline constexpr std::size_t kCommandBytes = kHeaderBytes + 13 + kTagBytes;  // 
 inline constexpr std::size_t kReflectBytes = kHeaderBytes + 6 + kTagBytes;   // 50
 inline constexpr std::uint8_t kVersion = 1, kCommand = 1, kReflect = 2;
 
-using Key = std::array<std::uint8_t, kKeyBytes>;
+using Key = PresharedKey;
+using hal::parse_key_hex;  // a key from its 64 hexadecimal digits (net/psk.hpp)
 
 struct Command {
   std::uint64_t seq = 0;
@@ -63,10 +65,6 @@ std::array<std::uint8_t, kCommandBytes> encode(const Key& key, const Command& c)
 std::array<std::uint8_t, kReflectBytes> encode(const Key& key, const Reflection& r);
 Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Command& out);
 Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Reflection& out);
-
-/// A key from 64 hexadecimal digits (a key file's one line, whitespace around it ignored); false
-/// if it is not that.
-bool parse_key_hex(const char* text, std::size_t n, Key& out);
 
 /// The board side: a MasterDevice over a DatagramLink to the station.
 template <class Scalar>

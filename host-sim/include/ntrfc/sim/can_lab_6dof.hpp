@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "ntrfc/board/can_board.hpp"
@@ -24,6 +25,9 @@
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/clock.hpp"
 #include "ntrfc/hal/net/udp.hpp"
+#if NTRFC_HAVE_MASTER_UDP
+#include "ntrfc/hal/master_link_udp.hpp"
+#endif
 #include "ntrfc/sim/station_6dof.hpp"
 
 namespace ntrfc::sim {
@@ -86,15 +90,27 @@ class CanLab {
     sb.ft = &s_ft_;
     sb.master = &s_master_;
     if (!cfg_.ft_on_can()) {  // ft.kind = "netft": the sensor's emulator on loopback UDP, any free ports
-      std::string why = s_net_.open("127.0.0.1", 0, "127.0.0.1", 9);
-      if (why.empty()) why = b_net_.open("127.0.0.1", 0, "127.0.0.1", s_net_.local_port());
-      if (why.empty()) why = s_net_.set_peer("127.0.0.1", b_net_.local_port());
-      if (!why.empty()) {
+      if (const std::string why = hal::open_loopback_pair(b_net_, s_net_); !why.empty()) {
         error_ = "ft: loopback UDP: " + why;
         return;
       }
       bb.ft_net = &b_net_;
       sb.ft_net = &s_net_;
+    }
+    if (!cfg_.master_on_can()) {  // master.transport = "udp": the station on loopback UDP, any free ports
+#if NTRFC_HAVE_MASTER_UDP
+      if (const std::string why = hal::open_loopback_pair(b_master_net_, s_master_net_); !why.empty()) {
+        error_ = "master: loopback UDP: " + why;
+        return;
+      }
+      master_udp_.emplace(b_master_net_, cfg_.master_key, cfg_.master_timeout_ticks(), cfg_.master_control_timeout_ticks(),
+                          cfg_.master_rate_lsb);
+      bb.master_device = &*master_udp_;
+      sb.master_net = &s_master_net_;
+#else
+      error_ = "master.transport: \"udp\" needs libsodium, which this build has not";
+      return;
+#endif
     }
     station_ = std::make_unique<Station6>(cfg_, s_, sb);
     if (!station_->error().empty()) {
@@ -148,6 +164,12 @@ class CanLab {
   /// Ticks the bring-up and enabling took before the first running tick.
   std::uint64_t bring_up_ticks() const { return bring_up_ticks_; }
   Bus& bus(int b) { return buses_[static_cast<std::size_t>(b)]; }
+#if NTRFC_HAVE_MASTER_UDP
+  /// master.transport = "udp": the board's master device, else nullptr.
+  const hal::master_udp::MasterLinkUdpDevice<double>* master_udp() const { return master_udp_ ? &*master_udp_ : nullptr; }
+  /// The station's socket: a test can send from the station's own address through it.
+  hal::UdpLink& station_master_socket() { return s_master_net_; }
+#endif
 
  private:
   Scenario6 s_;
@@ -159,6 +181,10 @@ class CanLab {
   std::array<typename Bus::Endpoint, kJoints> s_drive_;
   typename Bus::Endpoint b_ft_, b_master_, s_ft_, s_master_;
   hal::UdpLink b_net_, s_net_;  ///< ft.kind = "netft": the board's and the sensor's sockets
+  hal::UdpLink b_master_net_, s_master_net_;  ///< master.transport = "udp": the board's and the station's
+#if NTRFC_HAVE_MASTER_UDP
+  std::optional<hal::master_udp::MasterLinkUdpDevice<double>> master_udp_;
+#endif
   hal::ManualClock clock_;
   std::unique_ptr<Station6> station_;
   std::unique_ptr<Board> board_;

@@ -39,6 +39,7 @@ class Station1P {
     hal::CanBus& ft;
     hal::CanBus& master;
     hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the sensor's UDP socket (a Net F/T emulator on it)
+    hal::DatagramLink* master_net = nullptr;  ///< master.transport = "udp": the station's UDP socket
   };
   /// Bus layout and scaling from the board's config, physics and operator from the scenario.
   Station1P(const config::BoardConfig& board, const Scenario1P& scenario, Buses buses);
@@ -87,6 +88,7 @@ class Station1P {
   Cia402DriveEmulator drive_;
   AtiFtEmulator ft_;
   std::optional<NetFtEmulator> netft_;
+  std::uint64_t udp_seq_ = 0;  ///< master.transport = "udp": the last sequence sent
   std::uint64_t syncs_seen_ = 0;
   double prev_target_m_ = 0;
   bool have_prev_target_ = false;

@@ -45,6 +45,7 @@ class Station6 {
     hal::CanBus* ft = nullptr;
     hal::CanBus* master = nullptr;
     hal::DatagramLink* ft_net = nullptr;  ///< ft.kind = "netft": the sensor's UDP socket (a Net F/T emulator on it)
+    hal::DatagramLink* master_net = nullptr;  ///< master.transport = "udp": the station's UDP socket
   };
   /// Bus layout, nodes and scaling from the board's config; physics and operator from the scenario.
   Station6(const config::BoardConfig& board, const Scenario6& scenario, Buses buses);
@@ -96,6 +97,7 @@ class Station6 {
   std::vector<std::unique_ptr<Cia402DriveEmulator>> drives_;  ///< one per joint
   AtiFtEmulator ft_;
   std::optional<NetFtEmulator> netft_;
+  std::uint64_t udp_seq_ = 0;  ///< master.transport = "udp": the last sequence sent
   std::array<double, kMaxArmJoints> counts_per_rad_{};
   std::array<std::int32_t, kMaxArmJoints> zero_counts_{};
   std::uint64_t syncs_seen_ = 0, periods_ = 0, commands_ = 0, reflections_ = 0;

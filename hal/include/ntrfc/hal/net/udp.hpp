@@ -42,4 +42,8 @@ class UdpLink final : public DatagramLink {
   std::uint64_t foreign_ = 0, send_failures_ = 0;
 };
 
+/// Two links on 127.0.0.1, each the other's only peer, on free ports (laboratories and tests: the
+/// board's end and a device's). "" or why not.
+std::string open_loopback_pair(UdpLink& board, UdpLink& device);
+
 }  // namespace ntrfc::hal
