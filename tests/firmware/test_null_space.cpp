@@ -162,6 +162,10 @@ RunFigures free_motion_run(double gain, double seconds = 60) {
 }
 
 TEST(NullSpace, SixtySecondsDrivingAJointIntoItsLimit) {
+#ifdef NTRFC_SANITIZE
+  GTEST_SKIP() << "figures, not memory: the plain build runs it (37 s under the sanitizers; the other NullSpace runs "
+                  "take the same code through them)";
+#endif
   const RunFigures with = free_motion_run(1.0), without = free_motion_run(0.0);
   std::printf("60 s, joint 1 driven to its stop: null space on: closest %.3f rad (joint %d; margin 0.1), twist error "
               "worst %.2g m/s %.2g rad/s; off: closest %.3f rad (joint %d), twist error worst %.3f m/s %.3f rad/s, "
