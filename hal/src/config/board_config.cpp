@@ -81,12 +81,10 @@ std::string load_master_key(BoardConfig& c) {
   if (c.master_on_can() || c.master_key_file.empty()) return "";  // validate() names a missing one
   const std::string path = relative_to(c.source, c.master_key_file);
   std::ifstream in(path);
-  char text[256];
+  if (!in) return "master.key_file: " + path + ": cannot read the file";
+  char text[256];  // a key is 64 digits: anything longer is no key
   in.read(text, sizeof text);
-  const std::streamsize n = in.gcount();
-  if (!in.eof() && !in) return "master.key_file: " + path + ": cannot read the file";
-  if (n == 0 && !in.eof()) return "master.key_file: " + path + ": cannot read the file";
-  if (!hal::parse_key_hex(text, static_cast<std::size_t>(n), c.master_key))
+  if (!hal::parse_key_hex(text, static_cast<std::size_t>(in.gcount()), c.master_key))
     return "master.key_file: " + path + ": not a key (64 hexadecimal digits on one line)";
   return "";
 }

@@ -9,6 +9,7 @@
 
 #include "ntrfc/hal/ati/netcan_oem.hpp"
 #include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/sim/count_noise.hpp"
 
 namespace ntrfc::sim {
 
@@ -25,10 +26,7 @@ class AtiFtEmulator {
   void set_silent(bool s) { silent_ = s; }
   /// Gauge noise: each reading adds an independent integer in [-counts, counts] to each gauge
   /// (a real sensor's counts always move; the frozen-sensor watchdog relies on it). Seeded.
-  void set_noise(int counts, std::uint32_t seed) {
-    noise_ = counts;
-    rng_ = seed ? seed : 1u;
-  }
+  void set_noise(int counts, std::uint32_t seed) { noise_.set(counts, seed); }
   /// Answer every request with the gauges of the moment of freezing (a stuck converter).
   void set_frozen(bool f) {
     if (f && !frozen_) frozen_gauges_ = gauges();
@@ -73,7 +71,7 @@ class AtiFtEmulator {
     const Eigen::Matrix<double, 6, 1> sg = C_.partialPivLu().solve(counts) + offset_;
     hal::ati::StrainGauges s;
     for (int i = 0; i < 6; ++i) {
-      double v = std::round(sg(i)) + static_cast<double>(next_noise());
+      double v = std::round(sg(i)) + static_cast<double>(noise_.next());
       if (v > 32767 || v < -32768) {
         s.status |= hal::ati::kStatusAnyError;  // saturated gauge
         v = v > 0 ? 32767 : -32768;
@@ -90,17 +88,9 @@ class AtiFtEmulator {
   Eigen::Matrix<double, 6, 1> wrench_ = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Matrix<double, 6, 1> offset_ = Eigen::Matrix<double, 6, 1>::Zero();
   std::uint32_t requests_ = 0;
-  int next_noise() const {
-    if (noise_ <= 0) return 0;
-    rng_ ^= rng_ << 13;  // xorshift32
-    rng_ ^= rng_ >> 17;
-    rng_ ^= rng_ << 5;
-    return static_cast<int>(rng_ % static_cast<std::uint32_t>(2 * noise_ + 1)) - noise_;
-  }
 
   bool silent_ = false, frozen_ = false;
-  int noise_ = 0;
-  mutable std::uint32_t rng_ = 1;
+  mutable CountNoise noise_;  // gauges() is const: each reading draws new noise
   hal::ati::StrainGauges frozen_gauges_{};
 };
 

@@ -12,6 +12,7 @@
 
 #include "ntrfc/hal/ati/netft_rdt.hpp"
 #include "ntrfc/hal/net/datagram.hpp"
+#include "ntrfc/sim/count_noise.hpp"
 
 namespace ntrfc::sim {
 
@@ -23,10 +24,7 @@ class NetFtEmulator {
   void set_wrench(const Eigen::Matrix<double, 6, 1>& w) { wrench_ = w; }
   /// Count noise: each record adds an independent integer in [-counts, counts] to each axis (a
   /// real sensor's counts always move; the frozen-sensor watchdog relies on it). Seeded.
-  void set_noise(int counts, std::uint32_t seed) {
-    noise_ = counts;
-    rng_ = seed ? seed : 1u;
-  }
+  void set_noise(int counts, std::uint32_t seed) { noise_.set(counts, seed); }
 
   /// Handle the requests that arrived (at most 16 a call).
   void poll() {
@@ -59,7 +57,7 @@ class NetFtEmulator {
     r.ft_sequence = ++ft_seq_;
     r.status = status_;
     const Eigen::Matrix<double, 6, 1> c = counts_now() - bias_;
-    for (int i = 0; i < 6; ++i) r.counts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(c(i)) + noise();
+    for (int i = 0; i < 6; ++i) r.counts[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(c(i)) + noise_.next();
     if (remaining_ > 0 && --remaining_ == 0) streaming_ = false;
     if (drop_ > 0) {  // lost on the way
       --drop_;
@@ -90,13 +88,6 @@ class NetFtEmulator {
     for (int i = 0; i < 6; ++i) c(i) = std::round(wrench_(i) * (i < 3 ? cpf_ : cpt_));
     return c;
   }
-  int noise() {
-    if (noise_ <= 0) return 0;
-    rng_ ^= rng_ << 13;  // xorshift32
-    rng_ ^= rng_ >> 17;
-    rng_ ^= rng_ << 5;
-    return static_cast<int>(rng_ % static_cast<std::uint32_t>(2 * noise_ + 1)) - noise_;
-  }
   void put(const hal::netft::Record& r) {
     if (silent_) return;
     const auto b = hal::netft::encode(r);
@@ -108,8 +99,8 @@ class NetFtEmulator {
   Eigen::Matrix<double, 6, 1> wrench_ = Eigen::Matrix<double, 6, 1>::Zero(), bias_ = Eigen::Matrix<double, 6, 1>::Zero();
   bool streaming_ = false, silent_ = false, repeat_old_ = false, have_old_ = false;
   std::uint32_t remaining_ = 0, rdt_seq_ = 0, ft_seq_ = 0, status_ = 0, requests_ = 0, bad_requests_ = 0;
-  int drop_ = 0, noise_ = 0;
-  std::uint32_t rng_ = 1;
+  int drop_ = 0;
+  CountNoise noise_;
   std::uint64_t sent_ = 0;
   hal::netft::Record old_{};
 };

@@ -29,16 +29,11 @@ inline constexpr double kMetrePerInch = 0.0254;
 inline constexpr double kNewtonPerLbf = 4.4482216152605;
 
 using Arr3 = std::array<double, 3>;
-using Arr6 = std::array<double, 6>;
 using JointValues = std::vector<double>;  ///< one per joint of the arm
 
 inline Arr3 nan3() {
   const double n = std::numeric_limits<double>::quiet_NaN();
   return {n, n, n};
-}
-inline Arr6 nan6() {
-  const double n = std::numeric_limits<double>::quiet_NaN();
-  return {n, n, n, n, n, n};
 }
 
 enum class ServoMode { kCsp, kTorque };
