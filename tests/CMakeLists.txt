@@ -94,7 +94,7 @@ if(NOT CMAKE_CROSSCOMPILING)
 endif()
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
-ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_board_1p.cpp board/test_bus_log.cpp)
+ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_board_1p.cpp board/test_bus_log.cpp board/test_telemetry.cpp)
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
 # the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest
@@ -167,6 +167,28 @@ if(NTRFC_HOST_TOOLS)
     add_test(NAME board_bad_input
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/board/board_bad_input.sh $<TARGET_FILE:ntrfc-board> $<TARGET_FILE:ntrfc-sim>
                      ${PROJECT_SOURCE_DIR}/board/merlin-linux/config/1p_vcan.toml ${PROJECT_SOURCE_DIR}/host-sim/scenarios/1p_paper.toml)
+  endif()
+
+  # The operator's station (issue 16): its input devices (the SpaceMouse through libspnav against
+  # a fake spacenavd), and the station, the board and the laboratory as programs (ntrfc-lab, the
+  # keyboard under tmux).
+  if(TARGET ntrfc-station)
+    ntrfc_test(test_station_inputs LIBS ntrfc_station_inputs SOURCES station/test_station_inputs.cpp)
+    add_test(NAME station_lab
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/station/station_lab.py $<TARGET_FILE:ntrfc-lab> $<TARGET_FILE:ntrfc-station> ${PROJECT_SOURCE_DIR})
+    add_test(NAME station_keyboard_tmux
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/station/station_keyboard_tmux.sh $<TARGET_FILE:ntrfc-lab> $<TARGET_FILE:ntrfc-station>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties(station_lab station_keyboard_tmux PROPERTIES TIMEOUT 60)
+    # The dashboard in headless Chromium against the three programs (node, Debian's chromium and
+    # the dashboard's npm packages: tools/setup).
+    find_program(NODE_EXECUTABLE node)
+    if(NODE_EXECUTABLE)
+      add_test(NAME dashboard_chromium
+               COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard/dashboard_chromium.js $<TARGET_FILE:ntrfc-lab>
+                       $<TARGET_FILE:ntrfc-station> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dashboard)
+      set_tests_properties(dashboard_chromium PROPERTIES TIMEOUT 90)
+    endif()
   endif()
 
   add_subdirectory(cross)

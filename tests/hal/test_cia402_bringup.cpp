@@ -466,3 +466,29 @@ TEST(Cia402DriveEmulator, ServesItsObjects) {
 }
 
 }  // namespace
+
+// The board's epilogue repeats the NMT stop (a frame lost on a loaded bus must not leave a drive
+// operational): nothing before shutdown(), one NMT stop frame each call after it.
+TEST(Cia402Shutdown, TheNmtStopIsRepeatedOnlyAfterShutdown) {
+  Rig r;
+  ASSERT_GE(r.bring_up(), 0);
+  ASSERT_EQ(r.master->phase(), MasterPhase::kConfigured);
+  Bus::Endpoint tap;
+  r.bus.attach(tap);
+  auto nmt_stops = [&] {
+    int n = 0;
+    CanFrame f;
+    while (tap.receive(f))
+      if (f.id == cia301::kNmt && f.len == 2 && f.data[0] == static_cast<std::uint8_t>(cia301::NmtCommand::kStop) && f.data[1] == 0) ++n;
+    return n;
+  };
+  r.master->repeat_nmt_stop();
+  EXPECT_EQ(nmt_stops(), 0);
+  r.master->shutdown();
+  EXPECT_EQ(nmt_stops(), 1);
+  r.master->repeat_nmt_stop();
+  r.master->repeat_nmt_stop();
+  EXPECT_EQ(nmt_stops(), 2);
+  for (int i = 0; i < 3; ++i) r.drive(i).poll();
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(r.drive(i).nmt_state(), cia301::NmtState::kStopped);
+}

@@ -34,6 +34,7 @@
 #include "ntrfc/board/bus_logger.hpp"
 #include "ntrfc/board/latency_json.hpp"
 #include "ntrfc/board/rt_loop.hpp"
+#include "ntrfc/board/telemetry.hpp"
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/can/logging_bus.hpp"
 #include "ntrfc/config/cli.hpp"
@@ -97,10 +98,12 @@ nlohmann::ordered_json vec_json(const Eigen::Matrix<double, Eigen::Dynamic, 1>& 
 template <class Board>
 int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses, bool fifo, bool json_out,
               const std::vector<ntrfc::config::BusLoad>& loads, ntrfc::board::BusLogger& logger, const ntrfc::hal::FrameLog& frame_log,
-              bool logging) {
+              bool logging, ntrfc::board::TelemetrySender& telemetry) {
   using namespace ntrfc;
   using json = nlohmann::ordered_json;
   Board b(cfg, buses, g_clock);
+  board::BoardTelemetryPublisher<Board> publisher(telemetry, cfg.telemetry_decimation(), cfg.period_s());
+  if (telemetry.is_open()) b.set_telemetry(&publisher);
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);
   // Latency samples for the summary: up to an hour of ticks, allocated here, before the loop.
@@ -112,9 +115,18 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
         b.tick(overran);
       },
       [] {}, [&] { return b.done(); });
+  // The epilogue, off the loop: the NMT stop twice more, 2 ms apart (idempotent; a frame lost to a
+  // full transmit queue or a receiver's overrun on a loaded bus must not leave a drive operational).
+  for (int i = 0; i < 2; ++i) {
+    timespec pause{0, 2000000};
+    nanosleep(&pause, nullptr);
+    b.repeat_shutdown();
+  }
   const std::uint64_t overruns = loop.overruns(), resyncs = loop.resyncs();
   const std::int64_t max_wake_late_ns = loop.max_wake_late_ns(), max_tick_ns = loop.max_tick_ns();
   logger.stop();
+  b.set_telemetry(nullptr);
+  telemetry.stop();
   const std::uint64_t logged = logger.written(), log_dropped = frame_log.dropped();
 
   const board::LatencySummary wake_us = loop.wake_log().summary(), tick_us = loop.tick_log().summary();
@@ -165,6 +177,8 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
                  {"drives", drives},
                  {"frames_logged", logged},
                  {"frames_log_dropped", log_dropped},
+                 {"telemetry_sent", telemetry.sent()},
+                 {"telemetry_dropped", telemetry.dropped()},
                  {"supervisor", to_string(b.supervisor().state())},
                  {"supervisor_reason", to_string(b.supervisor().last_reason())},
                  {"supervisor_transitions", b.supervisor().transitions()}};
@@ -304,6 +318,13 @@ int main(int argc, char** argv) {
     }
     logger.start();
   }
+  // Telemetry ([telemetry] address): decimated tick records as UDP JSON, from a thread of normal
+  // priority that the loop feeds through a lock-free ring.
+  board::TelemetrySender telemetry;
+  if (const std::string err = board::start_telemetry(telemetry, cfg); !err.empty()) {
+    std::fprintf(stderr, "ntrfc-board: %s\n", err.c_str());
+    return 1;
+  }
   std::array<hal::CanBus*, board::kMaxBuses> amps_dev{};
   for (const Open& o : opens)
     if (o.bus != &ft_bus && o.bus != &master_bus) amps_dev[static_cast<std::size_t>(o.bus_index)] = device(*o.bus, o.bus_index);
@@ -340,7 +361,7 @@ int main(int argc, char** argv) {
         master_net, cfg.master_key, cfg.master_timeout_ticks(), cfg.master_control_timeout_ticks(), cfg.master_rate_lsb);
     if (!cfg.master_on_can()) buses.master_device = &master_udp;
 #endif
-    return run_board<Board>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging);
+    return run_board<Board>(cfg, buses, fifo, json_out, loads, logger, frame_log, logging, telemetry);
   };
   if (cfg.joint_count() == 1) return run(static_cast<board::Board1P*>(nullptr));
   if (cfg.joint_count() == 7) return run(static_cast<board::BoardArm7*>(nullptr));

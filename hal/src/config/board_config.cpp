@@ -218,6 +218,8 @@ std::string validate(const BoardConfig& c) {
       if (!is_dotted_ipv4(*value)) return std::string(key) + ": \"" + *value + "\" is not a dotted IPv4 address";
     if (c.master_key_file.empty()) return "master.key_file: missing (master.transport = \"udp\" authenticates every datagram with it)";
   }
+  if (c.telemetry_on() && !is_dotted_ipv4(c.telemetry_address))
+    return "telemetry.address: \"" + c.telemetry_address + "\" is not a dotted IPv4 address";
   if (c.buses.empty()) return "bus: at least one [[bus]] table is needed (name, interface)";
   for (std::size_t b = 0; b < c.buses.size(); ++b) {
     const std::string sec = "bus[" + std::to_string(b) + "]";
@@ -436,6 +438,10 @@ Schema<BoardConfig> make_schema() {
       .required = true;
   s.text("log", "pcap", &C::log_pcap, "bus log as a pcap capture (\"\": none)").required = true;
   s.text("log", "candump", &C::log_candump, "bus log as candump lines (\"\": none)").required = true;
+  s.text("telemetry", "address", &C::telemetry_address,
+         "decimated tick records as UDP JSON to this IPv4 address (PlotJuggler, tools/ntrfc dashboard; \"\": none)");
+  s.integer("telemetry", "port", &C::telemetry_port, 1, 65535, "", "the telemetry receiver's UDP port");
+  s.number("telemetry", "rate", &C::telemetry_rate_hz, "Hz", Range::closed(1, 10000), "telemetry records a second (at most one a tick)");
   static const Schema<BusConfig> bus_rows = bus_schema();
   s.table_array("bus", &C::buses, bus_rows, "one table per CAN bus (name, interface, bitrate)");
   static const Schema<JointConfig> rows = joint_schema();

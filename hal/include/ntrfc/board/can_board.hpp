@@ -160,6 +160,11 @@ class CanBoard {
   }
   /// Ask for a safe shutdown (SIGINT/SIGTERM, or the end of the configured duration).
   void request_stop() { runtime_.request_stop(); }
+  /// Once done(): the drives' NMT stop once more (the Linux board's epilogue sends it a few times:
+  /// a frame lost on a loaded bus must not leave a drive operational).
+  void repeat_shutdown() {
+    if (runtime_.done()) amps_.repeat_nmt_stop();
+  }
 
   BoardPhase phase() const { return runtime_.phase(); }
   bool done() const { return runtime_.done(); }

@@ -175,6 +175,18 @@ struct BoardConfig {
   // [log]
   std::string log_pcap, log_candump;
 
+  // [telemetry]: decimated tick records as UDP JSON (PlotJuggler's UDP server, the dashboard),
+  // sent by a non-real-time thread (board/telemetry.hpp).
+  std::string telemetry_address;    ///< the receiver's IPv4 address; "": no telemetry
+  int telemetry_port = 9870;        ///< the receiver's UDP port
+  double telemetry_rate_hz = 100;   ///< records a second (every control_rate / rate-th tick)
+  bool telemetry_on() const { return !telemetry_address.empty(); }
+  /// Ticks between telemetry records (at least 1).
+  int telemetry_decimation() const {
+    const double n = control_rate_hz / telemetry_rate_hz;
+    return n < 1 ? 1 : static_cast<int>(n + 0.5);
+  }
+
   BoardConfig();
   const char* model_name() const;
   /// The arm the board drives.

@@ -173,6 +173,7 @@ class Cia402Master {
   /// Starts the bring-up; poll() carries it on. Ends in kConfigured or kFault.
   void start() {
     phase_ = MasterPhase::kWaitBootUp;
+    shut_down_ = false;
     fault_ = MasterFault::kNone;
     fault_drive_ = -1;
     record_ = BringUpFault{};
@@ -209,6 +210,13 @@ class Cia402Master {
     command_all(static_cast<std::uint16_t>(cia402::Command::kDisableVoltage));
     bus_.send(cia301::nmt(cia301::NmtCommand::kStop, 0));
     phase_ = MasterPhase::kIdle;
+    shut_down_ = true;
+  }
+  /// After shutdown(): the NMT stop once more (idempotent). A board that ends its loop sends it
+  /// a few times, so that one frame lost on a loaded bus (a full transmit queue, a receiver's
+  /// overrun) does not leave a drive in NMT operational.
+  void repeat_nmt_stop() {
+    if (shut_down_) bus_.send(cia301::nmt(cia301::NmtCommand::kStop, 0));
   }
 
   /// From kFault: clears the master's fault and resets the drives' faults (controlword 0x80 on a
@@ -648,6 +656,7 @@ class Cia402Master {
   std::array<std::array<char, kNameCapacity + 1>, N> names_{};
   std::array<bool, N> homed_{};
   MasterPhase phase_ = MasterPhase::kIdle;
+  bool shut_down_ = false;  ///< shutdown() went out (repeat_nmt_stop() may repeat its NMT stop)
   MasterFault fault_ = MasterFault::kNone;
   int fault_drive_ = -1;
   BringUpFault record_{};

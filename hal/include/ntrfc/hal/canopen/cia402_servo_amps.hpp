@@ -130,6 +130,10 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
   void shutdown() override {
     for (int b = 0; b < n_buses_; ++b) master(b).shutdown();
   }
+  /// After shutdown(): each bus's NMT stop once more (Cia402Master::repeat_nmt_stop).
+  void repeat_nmt_stop() {
+    for (int b = 0; b < n_buses_; ++b) master(b).repeat_nmt_stop();
+  }
 
   DeviceStatus read_state(JointState<Scalar, N>& state) override {
     for (int b = 0; b < n_buses_; ++b) master(b).receive();
