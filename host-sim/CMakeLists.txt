@@ -62,6 +62,13 @@ if(NOT CMAKE_CROSSCOMPILING)
     target_compile_options(ntrfc-sim PRIVATE -Wall -Wextra -Wshadow)
   endif()
 
+  # The board and the 1P laboratory in one process on the wall clock (the station, telemetry, the dashboard).
+  if(NOT NTRFC_SANITIZE)  # run as a program by the plain build's tests
+    add_executable(ntrfc-lab src/main_lab.cpp)
+    target_link_libraries(ntrfc-lab PRIVATE ntrfc_station ntrfc::board_linux)
+    target_compile_options(ntrfc-lab PRIVATE -Wall -Wextra -Wshadow)
+  endif()
+
   add_executable(ntrfc-6dof src/main_6dof.cpp)
   target_link_libraries(ntrfc-6dof PRIVATE ntrfc_station6)
   target_compile_options(ntrfc-6dof PRIVATE -Wall -Wextra -Wshadow)
