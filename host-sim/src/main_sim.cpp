@@ -24,6 +24,7 @@
 #include "ntrfc/config/cli.hpp"
 #include "ntrfc/hal/can/socketcan.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
+#include "ntrfc/hal/net/udp.hpp"
 #include "ntrfc/sim/scenario_1p.hpp"
 #include "ntrfc/sim/scenario_6dof.hpp"
 #include "ntrfc/sim/station_1p.hpp"
@@ -38,9 +39,11 @@ constexpr std::uint32_t kStd = 0x7FFu | ntrfc::hal::CanFrame::kExtendedFlag | nt
 /// Polls the sockets and the station until the board stops the drives, SIGINT/SIGTERM, or
 /// `idle_timeout_s` without a frame (then 1).
 template <class Station>
-int serve(Station& station, const std::vector<ntrfc::hal::SocketCanBus*>& buses, double idle_timeout_s) {
+int serve(Station& station, const std::vector<ntrfc::hal::SocketCanBus*>& buses, double idle_timeout_s,
+          const std::vector<int>& udp_fds = {}) {
   std::vector<pollfd> fds;
   for (auto* b : buses) fds.push_back({b->fd(), POLLIN, 0});
+  for (int fd : udp_fds) fds.push_back({fd, POLLIN, 0});
   int idle_ms = 0;
   const int idle_limit_ms = static_cast<int>(idle_timeout_s * 1000);
   while (!g_stop) {
@@ -209,11 +212,47 @@ int main(int argc, char** argv) {
   ft_bus.set_filters(ft_f, 1);
   master_bus.set_filters(master_f, 1);
 
-  sim::Station1P station(cfg, sl.scenario, {drive_bus, ft_bus, master_bus});
+  // ft.kind = "netft": the Net F/T emulator bound to the sensor's address and port, streaming to
+  // the board's (ft.local_address, 127.0.0.1 when it binds any); master.transport = "udp": the
+  // station bound to master.station_address:station_port, sending to the board's local port.
+  hal::UdpLink ft_net, master_net;
+  sim::Station1P::Buses sb{drive_bus, ft_bus, master_bus};
+  std::vector<int> udp_fds;
+  auto board_ip = [](const std::string& a) { return a == "0.0.0.0" ? std::string("127.0.0.1") : a; };
+  if (!cfg.ft_on_can()) {
+    if (cfg.ft_local_port == 0) {
+      std::fprintf(stderr, "ntrfc-sim: %s: ft.local_port: 0 (any free port): the emulator must know the board's port\n", cfg.source.c_str());
+      return 2;
+    }
+    const std::string err = ft_net.open(cfg.ft_address, static_cast<std::uint16_t>(cfg.ft_port), board_ip(cfg.ft_local_address),
+                                        static_cast<std::uint16_t>(cfg.ft_local_port));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-sim: Net F/T emulator: %s\n", err.c_str());
+      return 1;
+    }
+    sb.ft_net = &ft_net;
+    udp_fds.push_back(ft_net.fd());
+  }
+  if (!cfg.master_on_can()) {
+    if (cfg.master_local_port == 0) {
+      std::fprintf(stderr, "ntrfc-sim: %s: master.local_port: 0 (any free port): the station must know the board's port\n",
+                   cfg.source.c_str());
+      return 2;
+    }
+    const std::string err = master_net.open(cfg.master_station_address, static_cast<std::uint16_t>(cfg.master_station_port),
+                                            board_ip(cfg.master_local_address), static_cast<std::uint16_t>(cfg.master_local_port));
+    if (!err.empty()) {
+      std::fprintf(stderr, "ntrfc-sim: station (udp): %s\n", err.c_str());
+      return 1;
+    }
+    sb.master_net = &master_net;
+    udp_fds.push_back(master_net.fd());
+  }
+  sim::Station1P station(cfg, sl.scenario, sb);
   std::fprintf(stderr, "ntrfc-sim: 1P laboratory (%s): drive node %u on %s, F/T base 0x%02X on %s, master 0x%03X on %s\n",
                scenario_path.c_str(), node, iface_of(bus_of[0]).c_str(), cfg.ft_base_id, iface_of(bus_of[1]).c_str(),
                cfg.master_base_id, iface_of(bus_of[2]).c_str());
-  const int rc = serve(station, {&drive_bus, &ft_bus, &master_bus}, idle_timeout_s);
+  const int rc = serve(station, {&drive_bus, &ft_bus, &master_bus}, idle_timeout_s, udp_fds);
   const auto& p = station.plant();
   if (json_out) {
     const json o{{"t_s", station.t_s()},
@@ -223,6 +262,9 @@ int main(int argc, char** argv) {
                  {"commands_sent", station.commands_sent()},
                  {"reflections", station.reflections()},
                  {"last_reflection", station.last_reflection_N()},
+                 {"ft", cfg.ft_on_can() ? "netcan" : "netft"},
+                 {"master", cfg.master_on_can() ? "can" : "udp"},
+                 {"netft_records_sent", station.netft_emulator() ? station.netft_emulator()->sent() : 0},
                  {"board_stopped", station.board_stopped()}};
     std::printf("%s\n", o.dump().c_str());
   } else {
