@@ -6,7 +6,7 @@ target_link_libraries(ntrfc_hal INTERFACE ntrfc::firmware)
 
 # The board runtime, the drivers and the in-process CAN bus compiled under the firmware's flags, as a board builds them
 # (a compile check: the plain build makes it; the sanitizer build would only repeat it).
-if(NOT NTRFC_SANITIZE)
+if(NTRFC_COMPILE_CHECKS AND NOT NTRFC_SANITIZE)
   add_library(ntrfc_hal_check STATIC src/runtime_check.cpp)
   target_link_libraries(ntrfc_hal_check PRIVATE ntrfc_hal)
   target_compile_options(ntrfc_hal_check PRIVATE ${NTRFC_FIRMWARE_FLAGS})

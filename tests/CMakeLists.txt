@@ -12,12 +12,19 @@ function(ntrfc_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 endfunction()
 
+# The resolved-rate sweeps through the singularities (test_resolved_rate.cpp: double-precision
+# numerics, the firmware's longest compile under the sanitizers, 112 s) run in the plain build
+# only; under ASan and UBSan the same solver runs through the controller, lab and fault suites.
+set(firmware_resolved_rate firmware/test_resolved_rate.cpp)
+if(NTRFC_SANITIZE)
+  set(firmware_resolved_rate)
+endif()
 ntrfc_test(test_firmware LIBS ntrfc::firmware SOURCES
   firmware/test_deadband.cpp
   firmware/test_ntrfc_law.cpp
   firmware/test_joint_servo.cpp
   firmware/test_controller.cpp
-  firmware/test_resolved_rate.cpp
+  ${firmware_resolved_rate}
   firmware/test_fma.cpp
   firmware/test_numerics.cpp
   firmware/test_fixed.cpp

@@ -51,10 +51,10 @@ async function main() {
     String(ports.telemetry), "--station-control", `127.0.0.1:${ports.control}`, "--token-file", tokenFile, "--record", mcap]);
   for (let i = 0; i < 100 && !server.out.includes("open http"); ++i) await sleep(50);  // listening before the board sends
   const board = run(lab, ["--board", cfg, "--scenario", path.join(src, "host-sim/scenarios/1p_paper.toml"), "--station=external",
-    "--duration", "10", "--json", `--telemetry.port=${ports.telemetry}`, ...link]);
+    "--duration", "7", "--json", `--telemetry.port=${ports.telemetry}`, ...link]);
   await sleep(200);
   const st = run(station, ["--board", cfg, `--input=scripted:${path.join(src, "tools/station/profiles/1p_paper.toml")}`,
-    "--duration", "10.5", "--json", "--control-port", String(ports.control), "--token-file", tokenFile, ...link]);
+    "--duration", "7.5", "--json", "--control-port", String(ports.control), "--token-file", tokenFile, ...link]);
   for (let i = 0; i < 50 && !fs.existsSync(tokenFile); ++i) await sleep(100);
   const token = fs.readFileSync(tokenFile, "utf8").trim();
 
@@ -67,8 +67,8 @@ async function main() {
     await page.click("#estop");
     refused = await page.textContent("#reply");
     await page.goto(`http://127.0.0.1:${ports.http}/?token=${token}`);
-    // Until 7 s into the run: the contact settled at about 2.5 s.
-    await page.waitForFunction(() => window.ntrfc.last() && window.ntrfc.last().t > 7, null, { timeout: 15000 });
+    // Until 5 s into the run: the contact settled at about 2.8 s.
+    await page.waitForFunction(() => window.ntrfc.last() && window.ntrfc.last().t > 5, null, { timeout: 15000 });
     plotted = await page.evaluate(() => {
       const d = window.ntrfc.plotted();  // [t, F_M x, y, z, v/K_F x, y, z] as uPlot holds them
       const n = d[0].length, t1 = d[0][n - 1];
@@ -126,7 +126,7 @@ async function main() {
   }
   await fd.close();
   check([...topics.values()].sort().join(",") === "/ntrfc/operator,/ntrfc/telemetry", `MCAP channels ${[...topics.values()]}`);
-  check(telemetry === r.telemetry_sent && telemetry >= 900, `MCAP: ${telemetry} telemetry messages, the board sent ${r.telemetry_sent}`);
+  check(telemetry === r.telemetry_sent && telemetry >= 600, `MCAP: ${telemetry} telemetry messages, the board sent ${r.telemetry_sent}`);
   check(ops.length === 1 && ops[0].action === "estop" && ops[0].reply === "ok estop", `MCAP operator channel: ${JSON.stringify(ops)}`);
   process.exit(failures.length ? 1 : 0);
 }

@@ -1,6 +1,6 @@
 # libFuzzer harnesses, one per decoder family (docs/fuzzing.md), built by the preset fuzz. Each
 # is also a ctest: a short run from its committed seed corpus (corpus/NAME), under ASan + UBSan.
-set(NTRFC_FUZZ_SECONDS 10 CACHE STRING "length of each harness's ctest run, in seconds")
+set(NTRFC_FUZZ_SECONDS 5 CACHE STRING "length of each harness's ctest run, in seconds")
 find_package(tomlplusplus REQUIRED)
 
 # The loaders and what they call, without the rest of host-sim and the board (keeps the

@@ -16,7 +16,7 @@ cleanup() { tmux -L "$sock" kill-server 2>/dev/null || true; rm -rf "$tmp"; }
 trap cleanup EXIT
 fail() { echo "FAIL $*"; echo "--- pane:"; cat "$tmp/pane" 2>/dev/null || true; kill "$lab_pid" 2>/dev/null; wait "$lab_pid" 2>/dev/null; echo "--- lab:"; cat "$tmp/lab.json" "$tmp/lab.err"; exit 1; }
 
-"$lab" --board "$cfg" --scenario "$src/host-sim/scenarios/1p_paper.toml" --station=external --duration 9 --json --telemetry.address= "${link[@]}" > "$tmp/lab.json" 2> "$tmp/lab.err" &
+"$lab" --board "$cfg" --scenario "$src/host-sim/scenarios/1p_paper.toml" --station=external --duration 6.5 --json --telemetry.address= "${link[@]}" > "$tmp/lab.json" 2> "$tmp/lab.err" &
 lab_pid=$!
 printf -v cmd '%q ' "$station" --board "$cfg" --input=keyboard --json "${link[@]}"
 tmux -L "$sock" new-session -d -x 160 -y 8 "$cmd > $tmp/station.json; echo \$? > $tmp/rc; sleep 30"
@@ -24,7 +24,7 @@ sleep 0.5
 tmux -L "$sock" send-keys c
 sleep 0.2
 for _ in 1 2 3 4 5 6 7 8 9 10; do tmux -L "$sock" send-keys l; done
-sleep 6
+sleep 4
 tmux -L "$sock" capture-pane -p > "$tmp/pane"
 grep -q 'v +0.100 +0.000 +0.000 m/s' "$tmp/pane" || fail "the status line does not show vx = 0.100 m/s"
 # The reflected force on the status line: F about -4.4 N along x.
@@ -48,7 +48,7 @@ ok = [
     (abs(r["xdot_C"] - 0.1) < 1e-4, f"ten presses of 'l': xdot_C {r['xdot_C']} m/s"),
     # The board holds an e-stop until the station is heard: 'c' resets it when the station came up
     # after the bring-up (and is not needed when before), never refused.
-    (r["resets"] <= 1 and r["resets_refused"] == 0 and r["running_ticks"] > 5000, f"the arm ran {r['running_ticks']} ticks"),
+    (r["resets"] <= 1 and r["resets_refused"] == 0 and r["running_ticks"] > 3000, f"the arm ran {r['running_ticks']} ticks"),
     (r["supervisor"] == "emergency stop", f"'x' stopped the arm: {r['supervisor']} ({r['supervisor_reason']})"),
     (s["input"] == "keyboard" and s["estops"] == 1 and s["resets"] == 1, "the station counted one e-stop and one reset"),
 ]

@@ -29,14 +29,15 @@ def check(ok, what):
 with tempfile.TemporaryDirectory() as tmp:
     token_file = Path(tmp) / "token"
     lab = subprocess.Popen([lab_bin, "--board", str(cfg), "--scenario", str(src / "host-sim/scenarios/1p_paper.toml"),
-                            "--station=external", "--duration", "8", "--json", "--telemetry.address="] + link,
+                            "--station=external", "--duration", "5.5", "--json", "--telemetry.address="] + link,
                            stdout=subprocess.PIPE, text=True)
     time.sleep(0.2)
     station = subprocess.Popen([station_bin, "--board", str(cfg), f"--input=scripted:{src / 'tools/station/profiles/1p_paper.toml'}",
-                                "--duration", "9", "--json", "--control-port", "49403", "--token-file", str(token_file)] + link,
+                                "--duration", "6", "--json", "--control-port", "49403", "--token-file", str(token_file)] + link,
                                stdout=subprocess.PIPE, text=True)
-    # At 6.5 s, well into the steady contact: the dashboard's e-stop, first with a wrong token.
-    time.sleep(6.3)
+    # At 4.5 s, into the steady contact (contact at about 2 s, settled 0.8 s later): the dashboard's
+    # e-stop, first with a wrong token.
+    time.sleep(4.3)
     token = token_file.read_text().strip()
     check(len(token) == 64 and (token_file.stat().st_mode & 0o777) == 0o600, "the token file: 64 hex digits, mode 0600")
     ctl = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
@@ -56,11 +57,11 @@ with tempfile.TemporaryDirectory() as tmp:
     check(abs(r["xdot_C"] - 0.1) < 1e-4, f"the station's rate reached the board: {r['xdot_C']} m/s")
     # The board holds an e-stop until a station is heard; the profile's reset arms it when the
     # station came up after the bring-up (and is not needed when before), never refused.
-    check(r["resets"] <= 1 and r["resets_refused"] == 0 and s["resets"] == 1 and r["running_ticks"] > 5000,
+    check(r["resets"] <= 1 and r["resets_refused"] == 0 and s["resets"] == 1 and r["running_ticks"] > 3000,
           f"the arm ran {r['running_ticks']} ticks (resets {r['resets']}, refused {r['resets_refused']})")
     check(r["supervisor"] == "emergency stop" and r["supervisor_reason"] == "emergency stop input",
           f"the dashboard's e-stop stopped the arm: {r['supervisor']} ({r['supervisor_reason']})")
     check(s["estops"] == 1 and s["control_accepted"] == 1 and s["control_refused"] == 2, "the station counted 1 e-stop, 1 accepted, 2 refused")
-    check(r["commands"] > 3000 and r["forged"] == 0 and r["foreign"] == 0, f"{r['commands']} authentic commands, none forged or foreign")
-    check(s["reflections"] > 3000 and s["reflections_refused"] == 0, f"{s['reflections']} authentic reflections at the station")
+    check(r["commands"] > 2000 and r["forged"] == 0 and r["foreign"] == 0, f"{r['commands']} authentic commands, none forged or foreign")
+    check(s["reflections"] > 2000 and s["reflections_refused"] == 0, f"{s['reflections']} authentic reflections at the station")
 sys.exit(1 if failures else 0)

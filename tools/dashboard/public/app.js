@@ -44,7 +44,10 @@ function trim(cols, t) {
 }
 
 function add(r) {
-  if (last && r.t < last.t) {  // a new run: start the plots again
+  if (last && r.t <= last.t) {
+    // A record already plotted (the history a new page gets overlaps the next batch): skip it.
+    // Time running back by more than a second is a new run: start the plots again.
+    if (last.t - r.t < 1.0) return;
     for (const c of [force, rate, state]) for (const key of Object.keys(c)) {
       if (Array.isArray(c[key][0])) c[key].forEach((a) => (a.length = 0)); else c[key].length = 0;
     }
