@@ -1,7 +1,8 @@
 # The cross builds, tested from the host's own test run. Each cross preset (CMakePresets.json:
-# cortex-m4f, cortex-m3; cortex-m7 and aarch64 when turned on below) is configured once and built by a target of the host
+# cortex-m4f, cortex-m3, zynqmp-r5; cortex-m7 and aarch64 when turned on below) is configured once and built by a target of the host
 # build, in its preset's directory (build/<preset>), and one host test runs that build's ctest:
-# the Cortex-M images under qemu-system-arm, the aarch64 GoogleTest suites under qemu-user.
+# the Cortex-M images under qemu-system-arm, the Cortex-R5F images under qemu-system-aarch64
+# (xlnx-zcu102), the aarch64 GoogleTest suites under qemu-user.
 # Not in the sanitizer build (one run of them is enough).
 option(NTRFC_CROSS "Build the cross presets with the host build and run their tests under qemu" ON)
 # The aarch64 build (about 8 minutes of compiling on 2 cores: GoogleTest, the HAL and board suites
@@ -29,7 +30,7 @@ add_test(NAME cm_step6_vectors_current
 if(NOT NTRFC_CROSS)
   return()
 endif()
-set(cross_presets cortex-m4f cortex-m3)
+set(cross_presets cortex-m4f cortex-m3 zynqmp-r5)
 if(NTRFC_CROSS_M7)
   list(APPEND cross_presets cortex-m7)
 endif()
