@@ -52,7 +52,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     src/station_6dof.cpp
     src/can_lab_6dof.cpp
     src/run_6dof_can.cpp)
-  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board ntrfc::udp)
+  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board ntrfc::udp ntrfc::board_linux)
   target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
 
   # The laboratories (1P, or an arm) on CAN interfaces, for ntrfc-board (Linux: SocketCAN).

@@ -61,6 +61,9 @@ config::BoardConfig can_lab_config(const Scenario6& s, const config::BoardConfig
   c.master_base_id = layout.master_base_id;
   c.master_station_rate_hz = layout.master_station_rate_hz;
   c.master_rate_lsb = layout.master_rate_lsb;
+  c.telemetry_address = layout.telemetry_address;  // the board's live records ([telemetry])
+  c.telemetry_port = layout.telemetry_port;
+  c.telemetry_rate_hz = layout.telemetry_rate_hz;
   c.master_station_control = true;  // the laboratory's station resets a supervisor stop, as Lab6's does
   c.master_control_timeout_ms = layout.master_control_timeout_ms;
   c.master_reflect = true;

@@ -238,7 +238,7 @@ int main(int argc, char** argv) {
   ntrfc::config::CommandLine cli("ntrfc-6dof", "ntrfc-6dof: the paper's section-4 laboratory on MuJoCo, the board's runtime unchanged behind the HAL");
   cli.at_most_one_subcommand();
   bool help_config = false, json_out = false;
-  std::string scenario, csv, mjcf, dir, out, arm, can;
+  std::string scenario, csv, mjcf, dir, out, arm, can, telemetry;
   cli.program().flag("--help-config", help_config, "every field of a 6-dof scenario: type, unit, range, default, doc");
   auto& run = cli.subcommand("run", "one scenario: a summary, --json, --csv FILE, --mjcf FILE");
   run.option("scenario", scenario, "the scenario file (TOML)").required()
@@ -247,6 +247,7 @@ int main(int argc, char** argv) {
       .option("--mjcf", mjcf, "write the generated MuJoCo model here")
       .option("--arm", arm, "the arm (arm.model): merlin_mr6500, puma560")
       .option("--can", can, "through CAN: a board config giving the bus layout (board/merlin-linux/config/merlin_3bus.toml)")
+      .option("--telemetry", telemetry, "with --can: the board's live records as UDP JSON to ADDRESS:PORT (the dashboard, PlotJuggler)")
       .allow_extras()
       .footer("Any scenario field: --section.field=value (ntrfc-6dof --help-config lists them).");
   auto& paper_cmd = cli.subcommand("paper", "the paper's section 4: every run, a table, CSVs");
@@ -265,6 +266,20 @@ int main(int argc, char** argv) {
   ntrfc::config::BoardConfig layout;
   if (!can.empty()) {
     const ntrfc::config::BoardConfigLoad bl = ntrfc::config::load_board_config(can);
+    if (!bl.ok) {
+      std::fprintf(stderr, "%s\n", bl.error.c_str());
+      return kExitBadInput;
+    }
+    layout = bl.config;
+  }
+  if (!telemetry.empty()) {
+    const std::size_t colon = telemetry.rfind(':');
+    const std::string port = colon == std::string::npos ? "" : telemetry.substr(colon + 1);
+    const bool digits = !port.empty() && port.size() <= 5 && port.find_first_not_of("0123456789") == std::string::npos;
+    if (can.empty()) return bad_input("--telemetry: the board's records need --can (the board through CAN)");
+    if (!digits || std::stoi(port) < 1 || std::stoi(port) > 65535) return bad_input("--telemetry: \"" + telemetry + "\" is not ADDRESS:PORT");
+    const ntrfc::config::BoardConfigLoad bl = ntrfc::config::load_board_config(
+        can, {"telemetry.address=\"" + telemetry.substr(0, colon) + "\"", "telemetry.port=" + port});
     if (!bl.ok) {
       std::fprintf(stderr, "%s\n", bl.error.c_str());
       return kExitBadInput;

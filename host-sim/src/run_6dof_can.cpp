@@ -1,3 +1,4 @@
+#include "ntrfc/board/telemetry.hpp"
 #include "ntrfc/sim/can_lab_6dof.hpp"
 #include "ntrfc/sim/run_6dof.hpp"
 #include "run_6dof_loop.hpp"
@@ -15,6 +16,32 @@ void finish(Lab& lab, Summary6& sum) {
     sum.ft_late = lab.board().netft().late();
   }
 }
+
+/// The run, with the layout's telemetry ([telemetry] address: the board's records as UDP JSON,
+/// as ntrfc-board sends them; the laboratory runs faster than real time, so the records come
+/// faster than their rate says).
+template <class Lab>
+Summary6 run(Lab& lab, const Scenario6& s, Trace6* trace) {
+  board::TelemetrySender telemetry;
+  if (lab.error().empty()) {
+    if (const std::string err = board::start_telemetry(telemetry, lab.config()); !err.empty()) {
+      Summary6 sum;
+      sum.error = err;
+      return sum;
+    }
+  }
+  board::BoardTelemetryPublisher<typename Lab::Board> publisher(telemetry, lab.config().telemetry_decimation(), lab.config().period_s());
+  if (telemetry.is_open()) lab.board().set_telemetry(&publisher);
+  Summary6 sum = detail::run_lab(lab, s, trace);
+  if (telemetry.is_open()) {
+    lab.board().set_telemetry(nullptr);
+    telemetry.stop();
+    sum.telemetry_sent = telemetry.sent();
+    sum.telemetry_dropped = telemetry.dropped();
+  }
+  finish(lab, sum);
+  return sum;
+}
 }  // namespace
 
 Summary6 run_6dof_can(const Scenario6& s, const config::BoardConfig& layout, Trace6* trace) {
@@ -25,14 +52,10 @@ Summary6 run_6dof_can(const Scenario6& s, const config::BoardConfig& layout, Tra
   }
   if (s.joint_count() == 7) {
     CanLab7 lab(s, layout);
-    Summary6 sum = detail::run_lab(lab, s, trace);
-    finish(lab, sum);
-    return sum;
+    return run(lab, s, trace);
   }
   CanLab6 lab(s, layout);
-  Summary6 sum = detail::run_lab(lab, s, trace);
-  finish(lab, sum);
-  return sum;
+  return run(lab, s, trace);
 }
 
 }  // namespace ntrfc::sim

@@ -1,9 +1,18 @@
 // The 6-dof board over CAN (issue 13): the bus layouts the loader takes and refuses, and the
 // paper's section 4 run through CAN (ntrfc-board's BoardArm against Station6 on in-process buses
 // laid out as merlin_3bus.toml) against the in-process laboratory, figure by figure.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -348,13 +357,84 @@ TEST(Sim6OverCan, TheCornerWithTheNetFtSensorOverUdp) {
 // The corner with the operator's side over Ethernet (issue 16): the Net F/T over UDP and the
 // master link over UDP, authenticated, the drives on CAN. The CAN run's steady forces within 1%,
 // every station command taken, force reflection back to the station.
+/// A UDP receiver on 127.0.0.1 (any sender), collecting datagrams on its own thread (the board's
+/// telemetry: its sender's port is ephemeral).
+class TelemetryReceiver {
+ public:
+  TelemetryReceiver() {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    const int rcvbuf = 8 << 20;
+    if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0)
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+    const timeval tv{0, 20000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    socklen_t n = sizeof a;
+    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] {
+      char buf[4096];
+      for (int quiet = 0; !stop_ || quiet < 5;) {
+        const ssize_t k = ::recv(fd_, buf, sizeof buf, 0);
+        if (k <= 0) {
+          ++quiet;
+          continue;
+        }
+        quiet = 0;
+        got_.push_back(nlohmann::json::parse(std::string(buf, static_cast<std::size_t>(k))));
+      }
+    });
+  }
+  ~TelemetryReceiver() { finish(); ::close(fd_); }
+  int port() const { return port_; }
+  const std::vector<nlohmann::json>& finish() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+    return got_;
+  }
+
+ private:
+  int fd_ = -1, port_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  std::vector<nlohmann::json> got_;
+};
+
+// Over Ethernet, with the board's telemetry on (issue 16): the records of the arm's board arrive
+// with the three contact forces, their references v/K_F and the arm's sigma_min.
 TEST(Sim6OverCan, TheCornerWithTheSensorAndTheMasterLinkOverEthernet) {
+  TelemetryReceiver rx;
   const config::BoardConfig can = layout("merlin_3bus.toml");
   const config::BoardConfig eth = layout(
       "merlin_3bus.toml", {"ft.kind=\"netft\"", "ft.counts_per_force=1000000", "ft.counts_per_torque=1000000", "master.transport=\"udp\"",
-                           "master.key_file=\"" + kSrc + "/tests/data/master_test.key\""});
+                           "master.key_file=\"" + kSrc + "/tests/data/master_test.key\"", "telemetry.address=\"127.0.0.1\"",
+                           "telemetry.port=" + std::to_string(rx.port()), "telemetry.rate=50"});
   const Scenario6 s = scenario("6dof_corner.toml");
   const Summary6 a = run_6dof_can(s, can), b = run_6dof_can(s, eth);
+  const std::vector<nlohmann::json>& records = rx.finish();
+  // The records: every one sent arrived (none dropped), one every 20 ticks.
+  ASSERT_GT(b.telemetry_sent, 0u);
+  EXPECT_EQ(records.size(), b.telemetry_sent);
+  EXPECT_EQ(b.telemetry_dropped, 0u);
+  ASSERT_GE(records.size(), 50u);
+  const nlohmann::json& last = records.back();
+  EXPECT_EQ(last["F_M"].size(), 6u);
+  EXPECT_EQ(last["theta"].size(), 6u);
+  EXPECT_EQ(last["supervisor"], "enabled");
+  EXPECT_GT(last["sigma_min"].get<double>(), 0.0);  // the arm's distance from a singularity
+  for (const char* ax : {"x", "y", "z"}) {
+    const std::size_t k = static_cast<std::size_t>(ax[0] - 'x');
+    EXPECT_NEAR(last["F_ref"][ax].get<double>(), b.F_theory_N[k], 1e-6 * std::fabs(b.F_theory_N[k]) + 1e-9) << ax;
+    // The plotted steady force: the records' mean over the summary's window (the last 4 s).
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : records)
+      if (r["t"].get<double>() > last["t"].get<double>() - 4.0) sum += r["F_M"][ax].get<double>(), ++n;
+    EXPECT_NEAR(sum / n, b.F_ss_N[k], 0.02 * std::fabs(b.F_ss_N[k])) << ax;
+  }
   ASSERT_EQ(b.error, "");
   ASSERT_TRUE(b.ok) << b.supervisor_reason;
   for (std::size_t k = 0; k < 3; ++k) {
@@ -367,5 +447,7 @@ TEST(Sim6OverCan, TheCornerWithTheSensorAndTheMasterLinkOverEthernet) {
   std::printf("corner over Ethernet (Net F/T and master link on UDP): F_ss {%.3f, %.3f, %.3f} lbf (all CAN {%.3f, %.3f, %.3f})\n",
               b.F_ss_N[0] / kNewtonPerLbf, b.F_ss_N[1] / kNewtonPerLbf, b.F_ss_N[2] / kNewtonPerLbf, a.F_ss_N[0] / kNewtonPerLbf,
               a.F_ss_N[1] / kNewtonPerLbf, a.F_ss_N[2] / kNewtonPerLbf);
+  std::printf("telemetry: %zu records, last sigma_min %.4f, F_M {%.3f, %.3f, %.3f} N\n", records.size(), last["sigma_min"].get<double>(),
+              last["F_M"]["x"].get<double>(), last["F_M"]["y"].get<double>(), last["F_M"]["z"].get<double>());
 }
 #endif

@@ -67,6 +67,8 @@ struct Summary6 {
   int bring_up_ticks = 0;
   // Through CAN with ft.kind = "netft": the Net F/T device's RDT records taken, lost and late.
   std::uint64_t ft_records = 0, ft_lost = 0, ft_late = 0;
+  /// Through CAN with the layout's [telemetry]: the records sent and dropped (board/telemetry.hpp).
+  std::uint64_t telemetry_sent = 0, telemetry_dropped = 0;
   // Speed.
   double wall_s = 0;
   double real_time_factor = 0;
