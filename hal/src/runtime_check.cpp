@@ -8,6 +8,7 @@
 #include "ntrfc/hal/board_runtime.hpp"
 #include "ntrfc/hal/can/bus_monitor.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
+#include "ntrfc/hal/can/zynqmp_can.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"
 #include "ntrfc/hal/canopen/cia402_master.hpp"

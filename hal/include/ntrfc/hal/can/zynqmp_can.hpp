@@ -125,7 +125,7 @@ class ZynqMpCan final : public CanBus {
 
   bool send(const CanFrame& f) override {
     namespace z = zynqmp_can;
-    if (!started_ || state() == CanBusState::kBusOff || (read(z::kSr) & z::kSrTxFull) || (read(z::kIsr) & z::kIxrTxFull)) {
+    if (!started_ || state() == CanBusState::kBusOff || tx_full()) {
       ++send_failures_;
       return false;
     }
@@ -226,6 +226,16 @@ class ZynqMpCan final : public CanBus {
  private:
   std::uint32_t read(std::uint32_t off) const { return *reinterpret_cast<volatile const std::uint32_t*>(base_ + off); }
   void write(std::uint32_t off, std::uint32_t v) { *reinterpret_cast<volatile std::uint32_t*>(base_ + off) = v; }
+  /// The TX FIFO is full: SR.TXFLL (live on the hardware), or ISR.TXFLL, which latches; it is
+  /// cleared and read again (QEMU's model sets only the ISR bit, and sets it again at once while
+  /// the FIFO is still full).
+  bool tx_full() {
+    namespace z = zynqmp_can;
+    if (read(z::kSr) & z::kSrTxFull) return true;
+    if (!(read(z::kIsr) & z::kIxrTxFull)) return false;
+    write(z::kIcr, z::kIxrTxFull);
+    return (read(z::kIsr) & z::kIxrTxFull) != 0;
+  }
   bool passes(const CanFrame& f) const {
     if (n_filters_ == 0) return true;
     for (std::size_t i = 0; i < n_filters_; ++i)
