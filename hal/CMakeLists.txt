@@ -75,6 +75,14 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   add_library(ntrfc::udp ALIAS ntrfc_udp)
   target_link_libraries(ntrfc_udp PUBLIC ntrfc_hal)
   target_compile_options(ntrfc_udp PRIVATE -Wall -Wextra -Wshadow -Wconversion)
+  # Live telemetry (board/telemetry.hpp): a board's tick records as UDP JSON from a thread of its
+  # own; the Linux board, the laboratories through CAN and ntrfc-lab (the real-time loop beside
+  # it, board/rt_loop.hpp, is header-only).
+  find_package(Threads REQUIRED)
+  add_library(ntrfc_telemetry STATIC src/telemetry.cpp)
+  add_library(ntrfc::telemetry ALIAS ntrfc_telemetry)
+  target_link_libraries(ntrfc_telemetry PUBLIC ntrfc_udp ntrfc::config Threads::Threads)
+  target_compile_options(ntrfc_telemetry PRIVATE -Wall -Wextra -Wshadow)
 endif()
 
 # CiA 306 EDS files (INI, read with Debian's libinih-dev, found through pkg-config): the drives'

@@ -52,7 +52,7 @@ if(NOT CMAKE_CROSSCOMPILING)
     src/station_6dof.cpp
     src/can_lab_6dof.cpp
     src/run_6dof_can.cpp)
-  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board ntrfc::udp ntrfc::board_linux)
+  target_link_libraries(ntrfc_station6 PUBLIC ntrfc_sim6 ntrfc_station ntrfc::can_board ntrfc::udp ntrfc::telemetry)
   target_compile_options(ntrfc_station6 PRIVATE -Wall -Wextra -Wshadow)
 
   # The laboratories (1P, or an arm) on CAN interfaces, for ntrfc-board (Linux: SocketCAN).
@@ -65,7 +65,7 @@ if(NOT CMAKE_CROSSCOMPILING)
   # The board and the 1P laboratory in one process on the wall clock (the station, telemetry, the dashboard).
   if(NOT NTRFC_SANITIZE)  # run as a program by the plain build's tests
     add_executable(ntrfc-lab src/main_lab.cpp)
-    target_link_libraries(ntrfc-lab PRIVATE ntrfc_station ntrfc::board_linux)
+    target_link_libraries(ntrfc-lab PRIVATE ntrfc_station ntrfc::can_board ntrfc::telemetry)
     target_compile_options(ntrfc-lab PRIVATE -Wall -Wextra -Wshadow)
   endif()
 

@@ -1,10 +1,10 @@
-# The Linux controller board: the bus logger and the telemetry sender (non-real-time threads), and ntrfc-board (SocketCAN,
+# The Linux controller board: the bus logger (a writer thread; the telemetry sender is hal's), and ntrfc-board (SocketCAN,
 # SCHED_FIFO, mlockall, clock_nanosleep) running the CAN board composition (hal: ntrfc::can_board).
-add_library(ntrfc_board_linux STATIC src/bus_logger.cpp src/telemetry.cpp)
+add_library(ntrfc_board_linux STATIC src/bus_logger.cpp)
 add_library(ntrfc::board_linux ALIAS ntrfc_board_linux)
 target_include_directories(ntrfc_board_linux PUBLIC include)
 find_package(Threads REQUIRED)
-target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::can_board ntrfc::can_log ntrfc::udp Threads::Threads)
+target_link_libraries(ntrfc_board_linux PUBLIC ntrfc::can_board ntrfc::can_log ntrfc::telemetry Threads::Threads)
 target_compile_options(ntrfc_board_linux PRIVATE -Wall -Wextra -Wshadow)
 
 # The program: not in the sanitizer build, whose tests run the composition in-process (test_board,

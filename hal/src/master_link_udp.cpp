@@ -2,6 +2,7 @@
 
 #include <sodium.h>
 
+#include <chrono>
 #include <cstring>
 
 namespace ntrfc::hal::master_udp {
@@ -36,6 +37,37 @@ void sign(const Key& key, std::uint8_t* p, std::size_t body) { crypto_auth(p + b
 bool verify(const Key& key, const std::uint8_t* p, std::size_t body) { return crypto_auth_verify(p + body, p, body, key.data()) == 0; }
 
 }  // namespace
+
+std::uint64_t first_sequence() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+bool send_command(DatagramLink& link, const Key& key, std::uint64_t& seq, const std::array<double, 6>& twist, double rate_lsb,
+                  std::uint8_t flags, bool& clipped) {
+  Command c;
+  c.seq = ++seq;
+  for (std::size_t a = 0; a < 6; ++a) c.counts[a] = master_link::to_counts(twist[a], rate_lsb, clipped);
+  c.flags = flags;
+  const auto b = encode(key, c);
+  return link.send(b.data(), b.size());
+}
+
+bool receive_reflection(DatagramLink& link, const Key& key, std::array<double, 3>& F_N, std::uint64_t& refused) {
+  std::uint8_t buf[kReflectBytes + 1];
+  for (int guard = 0; guard < 64; ++guard) {
+    const long n = link.receive(buf, sizeof buf);
+    if (n < 0) return false;
+    Reflection r;
+    if (decode(key, buf, static_cast<std::size_t>(n), r) != Verdict::kOk) {
+      ++refused;
+      continue;
+    }
+    for (std::size_t i = 0; i < 3; ++i) F_N[i] = r.counts[i] * master_link::kForceLsb;
+    return true;
+  }
+  return false;
+}
 
 bool available() {
   static const bool ok = sodium_init() >= 0;  // thread-safe, idempotent

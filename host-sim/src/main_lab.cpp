@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "ntrfc-lab: %s\n", err.c_str());
     return 1;
   }
-  board::BoardTelemetryPublisher<board::Board1P> publisher(telemetry, cfg.telemetry_decimation(), cfg.period_s());
+  board::BoardTelemetryPublisher<board::Board1P> publisher(telemetry, cfg);
   if (telemetry.is_open()) lab.board->set_telemetry(&publisher);
 
   struct sigaction sa {};

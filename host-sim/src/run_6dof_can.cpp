@@ -30,7 +30,7 @@ Summary6 run(Lab& lab, const Scenario6& s, Trace6* trace) {
       return sum;
     }
   }
-  board::BoardTelemetryPublisher<typename Lab::Board> publisher(telemetry, lab.config().telemetry_decimation(), lab.config().period_s());
+  board::BoardTelemetryPublisher<typename Lab::Board> publisher(telemetry, lab.config());
   if (telemetry.is_open()) lab.board().set_telemetry(&publisher);
   Summary6 sum = detail::run_lab(lab, s, trace);
   if (telemetry.is_open()) {

@@ -47,7 +47,7 @@ TEST(Telemetry, TheBoardsRecordsArriveAsJsonWithTheSteadyForceAndTheSupervisorsS
   board::TelemetrySender sender;
   ASSERT_EQ(board::start_telemetry(sender, lab.cfg), "");
   ASSERT_EQ(rx.set_peer("127.0.0.1", sender.local_port()), "");  // the sender's port is ephemeral
-  board::BoardTelemetryPublisher<board::Board1P> pub(sender, lab.cfg.telemetry_decimation(), lab.cfg.period_s());
+  board::BoardTelemetryPublisher<board::Board1P> pub(sender, lab.cfg);
   EXPECT_EQ(lab.cfg.telemetry_decimation(), 10);
   lab.board->set_telemetry(&pub);
   ASSERT_GE(lab.run_until(board::BoardPhase::kRunning, 2000), 0) << lab.board->fault_reason();

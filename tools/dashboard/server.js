@@ -1,6 +1,6 @@
 #!/usr/bin/env node
 // ntrfc's operator dashboard: a local web page with live plots of a board's telemetry (the UDP
-// JSON records of board/merlin-linux/include/ntrfc/board/telemetry.hpp: F_M against v/K_F, the
+// JSON records of hal/include/ntrfc/board/telemetry.hpp: F_M against v/K_F, the
 // commanded rates, the supervisor's state), and e-stop / reset buttons that act through
 // ntrfc-station's control socket (each action carries the station's token). Each run can be
 // recorded as MCAP (JSON channels /ntrfc/telemetry and /ntrfc/operator) that Foxglove opens.

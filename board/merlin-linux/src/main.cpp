@@ -102,7 +102,7 @@ int run_board(const ntrfc::config::BoardConfig& cfg, typename Board::Buses buses
   using namespace ntrfc;
   using json = nlohmann::ordered_json;
   Board b(cfg, buses, g_clock);
-  board::BoardTelemetryPublisher<Board> publisher(telemetry, cfg.telemetry_decimation(), cfg.period_s());
+  board::BoardTelemetryPublisher<Board> publisher(telemetry, cfg);
   if (telemetry.is_open()) b.set_telemetry(&publisher);
 
   const std::int64_t period_ns = static_cast<std::int64_t>(1e9 / cfg.control_rate_hz + 0.5);

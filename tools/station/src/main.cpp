@@ -28,7 +28,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -250,9 +249,7 @@ int main(int argc, char** argv) {
   const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(1e9 / rate_hz));
   const std::int64_t t0 = now_ns();
   std::int64_t deadline = t0;
-  std::uint64_t seq = static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                                     std::chrono::system_clock::now().time_since_epoch())
-                                                     .count());
+  std::uint64_t seq = mu::first_sequence();
   std::uint64_t sent = 0, reflections = 0, forged = 0, estops = 0, resets = 0, cycles = 0;
   std::array<double, 3> F_N{};
   std::array<double, 6> last_twist{};
@@ -280,27 +277,14 @@ int main(int argc, char** argv) {
       if (lost || c.quit || g_stop || (duration_s > 0 && t >= duration_s)) stop_cycles = end_cycles;
     }
     const bool ending = stop_cycles >= 0;
-    mu::Command cmd;
-    cmd.seq = ++seq;
     const std::array<double, 6> twist = ending || estop ? std::array<double, 6>{} : c.twist;
-    for (std::size_t a = 0; a < 6; ++a) cmd.counts[a] = ml::to_counts(twist[a], cfg.master_rate_lsb, saturated);
     bool reset_now = false;
     if (reset_in > 0 && --reset_in == 0) reset_now = !estop, resets += reset_now ? 1 : 0;
-    cmd.flags = static_cast<std::uint8_t>((estop || ending ? ml::kEstopBit : 0) | (reset_now ? ml::kResetBit : 0));
-    const auto bytes = mu::encode(cfg.master_key, cmd);
-    if (link.send(bytes.data(), bytes.size())) ++sent;
+    const auto flags = static_cast<std::uint8_t>((estop || ending ? ml::kEstopBit : 0) | (reset_now ? ml::kResetBit : 0));
+    if (mu::send_command(link, cfg.master_key, seq, twist, cfg.master_rate_lsb, flags, saturated)) ++sent;
     last_twist = twist;
-    // The reflections that arrived (authentic ones only).
-    std::uint8_t buf[mu::kReflectBytes + 1];
-    for (int guard = 0; guard < 64; ++guard) {
-      const long n = link.receive(buf, sizeof buf);
-      if (n < 0) break;
-      mu::Reflection r;
-      if (mu::decode(cfg.master_key, buf, static_cast<std::size_t>(n), r) != mu::Verdict::kOk) {
-        ++forged;
-        continue;
-      }
-      for (std::size_t i = 0; i < 3; ++i) F_N[i] = r.counts[i] * ml::kForceLsb;
+    // The reflections that arrived (authentic ones only; the others counted in `forged`).
+    for (int guard = 0; guard < 64 && mu::receive_reflection(link, cfg.master_key, F_N, forged); ++guard) {
       ++reflections;
       device->reflect(F_N);
     }

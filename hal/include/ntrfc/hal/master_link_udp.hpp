@@ -66,6 +66,20 @@ std::array<std::uint8_t, kReflectBytes> encode(const Key& key, const Reflection&
 Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Command& out);
 Verdict decode(const Key& key, const std::uint8_t* p, std::size_t n, Reflection& out);
 
+// The station's side (the laboratories' stations, ntrfc-station).
+
+/// Where a station's sequence starts: the wall clock's nanoseconds, so that a restarted station
+/// continues above what the board has taken.
+std::uint64_t first_sequence();
+/// One COMMAND datagram under the sequence after `seq` (which it advances): the twist (vx vy vz
+/// m/s, wx wy wz rad/s) in counts of `rate_lsb` (`clipped` set when one saturates) and the flags.
+/// false if the link did not send it.
+bool send_command(DatagramLink& link, const Key& key, std::uint64_t& seq, const std::array<double, 6>& twist, double rate_lsb,
+                  std::uint8_t flags, bool& clipped);
+/// The next authentic force reflection (N, {M}); datagrams that fail the tag or the format are
+/// skipped and counted in `refused` (at most 64 read a call). false when there is none.
+bool receive_reflection(DatagramLink& link, const Key& key, std::array<double, 3>& F_N, std::uint64_t& refused);
+
 /// The board side: a MasterDevice over a DatagramLink to the station.
 template <class Scalar>
 class MasterLinkUdpDevice final : public MasterDevice<Scalar, 6> {

@@ -1,11 +1,11 @@
 // The operator's station's side of the master link over UDP (hal/master_link_udp.hpp), shared by
 // the 1P and the 6-dof stations: one authenticated COMMAND datagram a station cycle, the
-// authenticated REFLECT datagrams back. The sequence starts at the wall clock's nanoseconds, so
-// that a restarted station continues above what the board has taken. Builds without libsodium
+// authenticated REFLECT datagrams back (the protocol's station side is hal's: master_udp::
+// send_command, receive_reflection; these take the board config). Builds without libsodium
 // have no UDP master link (the laboratories then make no station socket).
 #pragma once
 
-#include <chrono>
+#include <array>
 #include <cstdint>
 
 #include "ntrfc/config/board_config.hpp"
@@ -23,20 +23,13 @@ inline bool send_command_udp(hal::DatagramLink& link, const config::BoardConfig&
                              const double ang[3], bool estop, bool reset) {
 #if NTRFC_HAVE_MASTER_UDP
   namespace mu = hal::master_udp;
-  if (seq == 0)
-    seq = static_cast<std::uint64_t>(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  mu::Command c;
-  c.seq = ++seq;
+  if (seq == 0) seq = mu::first_sequence();
+  const std::array<double, 6> twist{lin[0], lin[1], lin[2], ang[0], ang[1], ang[2]};
+  const std::uint8_t flags = board.master_station_control
+                                 ? static_cast<std::uint8_t>((estop ? hal::master_link::kEstopBit : 0) | (reset ? hal::master_link::kResetBit : 0))
+                                 : 0;
   bool clipped = false;
-  for (int i = 0; i < 3; ++i) {
-    c.counts[static_cast<std::size_t>(i)] = hal::master_link::to_counts(lin[i], board.master_rate_lsb, clipped);
-    c.counts[static_cast<std::size_t>(3 + i)] = hal::master_link::to_counts(ang[i], board.master_rate_lsb, clipped);
-  }
-  if (board.master_station_control)
-    c.flags = static_cast<std::uint8_t>((estop ? hal::master_link::kEstopBit : 0) | (reset ? hal::master_link::kResetBit : 0));
-  const auto b = mu::encode(board.master_key, c);
-  return link.send(b.data(), b.size());
+  return mu::send_command(link, board.master_key, seq, twist, board.master_rate_lsb, flags, clipped);
 #else
   (void)link, (void)board, (void)seq, (void)lin, (void)ang, (void)estop, (void)reset;
   return false;
@@ -46,17 +39,11 @@ inline bool send_command_udp(hal::DatagramLink& link, const config::BoardConfig&
 /// The next authentic force reflection (N, {M}); false when there is none (forged ones skipped).
 inline bool receive_reflection(hal::DatagramLink& link, const std::array<std::uint8_t, 32>& key, Vec3<double>& F_N) {
 #if NTRFC_HAVE_MASTER_UDP
-  namespace mu = hal::master_udp;
-  std::uint8_t buf[mu::kReflectBytes + 1];
-  for (int guard = 0; guard < 64; ++guard) {
-    const long n = link.receive(buf, sizeof buf);
-    if (n < 0) return false;
-    mu::Reflection r;
-    if (mu::decode(key, buf, static_cast<std::size_t>(n), r) != mu::Verdict::kOk) continue;
-    for (int i = 0; i < 3; ++i) F_N(i) = r.counts[static_cast<std::size_t>(i)] * hal::master_link::kForceLsb;
-    return true;
-  }
-  return false;
+  std::array<double, 3> F{};
+  std::uint64_t refused = 0;
+  if (!hal::master_udp::receive_reflection(link, key, F, refused)) return false;
+  F_N = Vec3<double>(F[0], F[1], F[2]);
+  return true;
 #else
   (void)link, (void)key, (void)F_N;
   return false;

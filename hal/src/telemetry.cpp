@@ -32,18 +32,26 @@ void text(std::string& o, const char* k, const char* v) {
   o += "\",";
 }
 
-constexpr const char* kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+void integer(std::string& o, const char* k, unsigned long long v) {
+  key(o, k);
+  o += std::to_string(v) + ',';
+}
 
-void axes(std::string& o, const char* k, const double* v, int n) {
+/// An object of n numbers: name(i) -> value(i).
+template <class Name, class Value>
+void object(std::string& o, const char* k, std::size_t n, Name name, Value value) {
   key(o, k);
   o += '{';
-  for (int a = 0; a < n; ++a) {
-    if (a) o += ',';
-    key(o, kAxes[a]);
-    number(o, v[a]);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i) o += ',';
+    key(o, name(i));
+    number(o, value(i));
   }
   o += "},";
 }
+
+constexpr const char* kAxes[6] = {"x", "y", "z", "rx", "ry", "rz"};
+constexpr const char* kJoints[7] = {"0", "1", "2", "3", "4", "5", "6"};
 
 }  // namespace
 
@@ -54,48 +62,25 @@ std::string telemetry_json(const TelemetrySample& s, const TelemetryContext& c, 
   key(o, "t");
   number(o, s.t_s);
   o += ',';
-  key(o, "tick");
-  o += std::to_string(s.tick) + ',';
+  integer(o, "tick", s.tick);
   text(o, "phase", hal::to_string(s.phase));
-  key(o, "phase_code");
-  o += std::to_string(static_cast<int>(s.phase)) + ',';
+  integer(o, "phase_code", static_cast<unsigned>(s.phase));
   text(o, "supervisor", to_string(s.supervisor));
-  key(o, "supervisor_code");
-  o += std::to_string(static_cast<int>(s.supervisor)) + ',';
+  integer(o, "supervisor_code", static_cast<unsigned>(s.supervisor));
   text(o, "reason", to_string(s.reason));
-  key(o, "reason_code");
-  o += std::to_string(static_cast<int>(s.reason)) + ',';
-  std::array<double, TelemetrySample::kMaxCart> F_ref{};
-  for (int a = 0; a < s.cart; ++a) {
-    const double k = c.k_F[static_cast<std::size_t>(a)];
-    F_ref[static_cast<std::size_t>(a)] = k != 0 ? s.xdot_C[static_cast<std::size_t>(a)] / k : 0.0;
-  }
-  axes(o, "F_M", s.F_M.data(), s.cart);
-  axes(o, "F_ref", F_ref.data(), s.cart);
-  axes(o, "xdot_C", s.xdot_C.data(), s.cart);
-  key(o, "theta");
-  o += '{';
-  for (int j = 0; j < s.joints; ++j) {
-    if (j) o += ',';
-    o += '"' + std::to_string(j) + "\":";
-    number(o, s.theta[static_cast<std::size_t>(j)]);
-  }
-  o += "},";
+  integer(o, "reason_code", static_cast<unsigned>(s.reason));
+  const auto axis = [](std::size_t i) { return kAxes[i]; };
+  object(o, "F_M", s.cart, axis, [&](std::size_t i) { return s.F_M[i]; });
+  object(o, "F_ref", s.cart, axis, [&](std::size_t i) { return c.k_F[i] != 0 ? s.xdot_C[i] / c.k_F[i] : 0.0; });
+  object(o, "xdot_C", s.cart, axis, [&](std::size_t i) { return s.xdot_C[i]; });
+  object(o, "theta", s.joints, [](std::size_t i) { return kJoints[i]; }, [&](std::size_t i) { return s.theta[i]; });
   key(o, "sigma_min");
   number(o, s.sigma_min);
   o += ',';
-  key(o, "overruns");
-  o += std::to_string(s.overruns) + ',';
-  key(o, "stepped");
-  o += s.stepped ? "1," : "0,";
-  key(o, "bus_load");
-  o += '{';
-  for (std::size_t b = 0; b < c.bus_loads.size(); ++b) {
-    if (b) o += ',';
-    key(o, c.bus_loads[b].first.c_str());
-    number(o, c.bus_loads[b].second);
-  }
-  o += "},";
+  integer(o, "overruns", s.overruns);
+  integer(o, "stepped", s.stepped ? 1 : 0);
+  object(o, "bus_load", c.bus_loads.size(), [&](std::size_t i) { return c.bus_loads[i].first.c_str(); },
+         [&](std::size_t i) { return c.bus_loads[i].second; });
   key(o, "dropped");
   o += std::to_string(dropped) + '}';
   return o;
@@ -103,8 +88,7 @@ std::string telemetry_json(const TelemetrySample& s, const TelemetryContext& c, 
 
 std::string TelemetrySender::open(const std::string& address, std::uint16_t port, TelemetryContext context) {
   context_ = std::move(context);
-  const std::string err = link_.open("0.0.0.0", 0, address, port);
-  return err;
+  return link_.open("0.0.0.0", 0, address, port);
 }
 
 std::string start_telemetry(TelemetrySender& sender, const config::BoardConfig& cfg) {

@@ -100,8 +100,9 @@ class TelemetryPublisher final : public hal::TelemetrySink<Scalar, NCart, NJoint
   static_assert(NCart <= TelemetrySample::kMaxCart && NJoint <= TelemetrySample::kMaxJoints, "telemetry: too many axes or joints");
 
  public:
-  TelemetryPublisher(TelemetrySender& sender, int decimation, double period_s)
-      : sender_(sender), decimation_(decimation < 1 ? 1u : static_cast<std::uint32_t>(decimation)), period_s_(period_s) {}
+  /// At the board config's telemetry rate and control period.
+  TelemetryPublisher(TelemetrySender& sender, const config::BoardConfig& cfg)
+      : sender_(sender), decimation_(static_cast<std::uint32_t>(cfg.telemetry_decimation())), period_s_(cfg.period_s()) {}
 
   void record(const hal::TickRecord<Scalar, NCart, NJoint>& r) override {
     if (r.overran) ++overruns_;
