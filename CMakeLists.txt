@@ -74,6 +74,7 @@ if(NTRFC_BUILD_HOST)
   if(TARGET ntrfc_urdf)  # an arm's URDF as a header for the bare-metal images (build machine only)
     add_subdirectory(tools/urdf2hpp)
   endif()
+  add_subdirectory(tools/bake)  # a board config baked into a header for the bare-metal images
   if(NOT NTRFC_SANITIZE)  # the operator's program (its tests run in the plain build)
     add_subdirectory(tools/station)
   endif()

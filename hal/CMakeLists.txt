@@ -25,7 +25,8 @@ endif()
 # overridden, validated and documented from their declarations. Shared by the Linux board and
 # host-sim (whose station answers on the bus the board's config describes).
 if(NOT NTRFC_BARE_METAL)
-  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp src/config/bus_load.cpp src/config/cli.cpp)
+  add_library(ntrfc_config STATIC src/config/schema.cpp src/config/board_config.cpp src/config/bus_load.cpp src/config/cli.cpp
+              src/config/baked_board_io.cpp)
   add_library(ntrfc::config ALIAS ntrfc_config)
   target_include_directories(ntrfc_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   find_package(CLI11 REQUIRED)           # Debian's libcli11-dev: the host programs' command lines

@@ -102,6 +102,15 @@ endif()
 
 # ntrfc-board's runtime against host-sim's 1P laboratory on the in-process bus.
 ntrfc_test(test_board LIBS ntrfc::board_linux ntrfc_station SOURCES board/test_board_1p.cpp board/test_bus_log.cpp board/test_telemetry.cpp)
+# The R5 images' baked configs and their compositions, on the host (board/zynqmp-r5).
+ntrfc_test(test_r5_compositions LIBS ntrfc_station SOURCES board/test_r5_compositions.cpp)
+target_include_directories(test_r5_compositions PRIVATE ${PROJECT_SOURCE_DIR}/board/zynqmp-r5/include ${PROJECT_SOURCE_DIR}/board/zynqmp-r5/config)
+if(TARGET ntrfc-bake)  # the committed headers are what their files bake to
+  add_test(NAME bake_r5_board_1p COMMAND ntrfc-bake board board/zynqmp-r5/config/board_1p.toml --joints 1 --function board_1p
+           --check board/zynqmp-r5/config/board_1p.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME bake_r5_plant_1p COMMAND ntrfc-bake plant1p host-sim/scenarios/1p_paper.toml --function plant_1p_paper
+           --check board/zynqmp-r5/config/plant_1p_paper.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and
 # the cross builds under qemu: on the desktop only. A cross build's tests are the GoogleTest

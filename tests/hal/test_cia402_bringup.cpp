@@ -97,7 +97,7 @@ TEST(Cia402BringUp, ExpectedIdentityMatches) {
 
 TEST(Cia402BringUp, ALongNameIsCutAndUnprintablesShown) {
   Cia402DriveEmulator::Identity id;
-  id.name = std::string("Drive\x01name that is much longer than thirty-two bytes");
+  id.name = "Drive\x01name that is much longer than thirty-two bytes";
   Rig r(0, id);
   ASSERT_GE(r.bring_up(), 0);
   ASSERT_EQ(r.master->phase(), MasterPhase::kConfigured) << r.why();

@@ -7,6 +7,7 @@
 #include "ntrfc/config/bus_load.hpp"
 #include "ntrfc/hal/net/psk.hpp"
 #if NTRFC_HAVE_URDF
+#include "ntrfc/config/baked_board.hpp"
 #include "ntrfc/config/urdf_arm.hpp"
 #endif
 #include <cstdio>
@@ -102,10 +103,7 @@ int BoardConfig::bus_index(const std::string& name) const {
   return -1;
 }
 
-int BoardConfig::ticks(double ms) const {
-  const double t = std::ceil(ms * 1e-3 * control_rate_hz - 1e-9);
-  return t < 1 ? 1 : static_cast<int>(t);
-}
+int BoardConfig::ticks(double ms) const { return ticks_at(control_rate_hz, ms); }
 
 namespace {
 

@@ -46,16 +46,70 @@ inline constexpr int kMaxBuses = 4;
 struct DeviceFilters {
   std::array<hal::CanFilter, 32> f{};
   std::size_t n = 0;
+  void add(std::uint32_t id, std::uint32_t mask = 0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag) {
+    if (n < f.size()) f[n++] = {id, mask};
+  }
 };
+
+// From a config to the devices: `C` is a BoardConfig (read from its file) or a BakedBoard (baked
+// into a bare-metal image, config/baked_board.hpp); both have these fields.
+
 /// The amplifiers' frames on bus `bus` (the config's index): EMCY, TPDO1, SDO replies and
 /// heartbeats of the drives on it.
-DeviceFilters amp_filters(const BoardConfig& c, int bus);
-DeviceFilters ft_filters(const BoardConfig& c);
-DeviceFilters master_filters(const BoardConfig& c);
+template <class C>
+DeviceFilters amp_filters(const C& c, int bus) {
+  DeviceFilters d;
+  for (int j = 0; j < static_cast<int>(c.joints.size()); ++j) {
+    if (c.joint_bus(j) != bus) continue;
+    for (std::uint32_t base : {hal::cia301::kEmcyBase, hal::cia301::kTpdo1Base, hal::cia301::kSdoTxBase, hal::cia301::kHeartbeatBase})
+      d.add(base + c.joints[static_cast<std::size_t>(j)].node);
+  }
+  return d;
+}
+template <class C>
+DeviceFilters ft_filters(const C& c) {
+  DeviceFilters d;
+  d.add(static_cast<std::uint32_t>(c.ft_base_id) << 4, (0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag) & ~0xFu);
+  return d;
+}
+template <class C>
+DeviceFilters master_filters(const C& c) {
+  DeviceFilters d;
+  d.add(c.master_base_id);
+  d.add(c.master_base_id + 1);
+  if (c.master_station_control) d.add(c.master_base_id + 3);
+  return d;
+}
 
-hal::Cia402MasterConfig cia402_master_config(const BoardConfig& c);
-hal::ati::Calibration ft_calibration(const BoardConfig& c);
-hal::RuntimeOptions runtime_options(const BoardConfig& c);
+template <class C>
+hal::Cia402MasterConfig cia402_master_config(const C& c) {
+  hal::Cia402MasterConfig m;
+  m.period_ms = static_cast<std::uint8_t>(std::lround(1000.0 / c.control_rate_hz));
+  m.heartbeat_producer_ms = static_cast<std::uint16_t>(c.heartbeat_producer_ms);
+  m.heartbeat_timeout_us = static_cast<std::uint32_t>(c.heartbeat_timeout_ms) * 1000u;
+  m.response_timeout_us = static_cast<std::uint32_t>(c.response_timeout_ms) * 1000u;
+  return m;
+}
+template <class C>
+hal::ati::Calibration ft_calibration(const C& c) {
+  hal::ati::Calibration cal;
+  for (std::size_t i = 0; i < 36; ++i) cal.matrix[i / 6][i % 6] = static_cast<float>(c.ft_matrix[i]);
+  cal.counts_per_force = c.ft_counts_per_force;
+  cal.counts_per_torque = c.ft_counts_per_torque;
+  return cal;
+}
+template <class C>
+hal::RuntimeOptions runtime_options(const C& c) {
+  hal::RuntimeOptions o;
+  o.reflect = c.master_reflect;
+  o.wait_for_reset = c.master_station_control;
+  o.device_tare = c.ft_tare && c.ft_tare_ticks == 0;
+  o.controller_tare_ticks = static_cast<std::uint16_t>(c.ft_tare ? c.ft_tare_ticks : 0);
+  o.stop_hold_ticks = static_cast<std::uint32_t>(c.ticks(20));
+  o.fault_hold_ticks = static_cast<std::uint32_t>(c.ticks(50));
+  o.run_ticks = c.duration_s > 0 ? static_cast<std::uint64_t>(std::ceil(c.duration_s * c.control_rate_hz - 1e-9)) : 0;
+  return o;
+}
 
 /// The master link and the F/T sensor as the controller sees them: one axis of each (the 1P), or
 /// all six (an arm).
@@ -64,7 +118,8 @@ struct OperatorDevices;
 
 template <class S>
 struct OperatorDevices<S, 1> {
-  OperatorDevices(hal::ForceTorqueSensor<S, 6>& ft6, hal::MasterDevice<S, 6>& master6, const BoardConfig& c)
+  template <class C>
+  OperatorDevices(hal::ForceTorqueSensor<S, 6>& ft6, hal::MasterDevice<S, 6>& master6, const C& c)
       : ft(ft6, c.ft_axis), master(master6, c.master_axis) {}
   hal::ForceTorqueAxis<S> ft;
   hal::MasterAxis<S> master;
@@ -72,7 +127,8 @@ struct OperatorDevices<S, 1> {
 
 template <class S>
 struct OperatorDevices<S, 6> {
-  OperatorDevices(hal::ForceTorqueSensor<S, 6>& ft6, hal::MasterDevice<S, 6>& master6, const BoardConfig&)
+  template <class C>
+  OperatorDevices(hal::ForceTorqueSensor<S, 6>& ft6, hal::MasterDevice<S, 6>& master6, const C&)
       : ft(ft6), master(master6) {}
   hal::ForceTorqueSensor<S, 6>& ft;
   hal::MasterDevice<S, 6>& master;
@@ -92,7 +148,8 @@ class NoDatagramLink final : public hal::DatagramLink {
   long receive(std::uint8_t*, std::size_t) override { return -1; }
 };
 
-template <class Controller>
+/// `Config`: a BoardConfig (the Linux board, the laboratories) or a BakedBoard (bare metal).
+template <class Controller, class Config = BoardConfig>
 class CanBoard {
  public:
   using Scalar = typename Controller::ScalarType;
@@ -122,7 +179,7 @@ class CanBoard {
   /// `config` must have loaded (load_board_config) with this controller's model; `clock`: the
   /// board's monotonic time (the CANopen masters' timeouts). `faults`: wrap every device in its
   /// fault decorator (tests), or nullptr.
-  CanBoard(const BoardConfig& config, Buses buses, const hal::Clock& clock, const hal::FaultSwitches* faults = nullptr)
+  CanBoard(const Config& config, Buses buses, const hal::Clock& clock, const hal::FaultSwitches* faults = nullptr)
       : config_(config),
         amps_(joints_of(config, buses), cia402_master_config(config), clock, config.velocity_window),
         ft6_(buses.ft ? *buses.ft : no_bus_, config.ft_base_id, ft_calibration(config), static_cast<std::uint16_t>(config.ft_stale_ticks),
@@ -170,6 +227,7 @@ class CanBoard {
   bool done() const { return runtime_.done(); }
   /// Why the board is in kFault, or "".
   std::string fault_reason() const { return runtime_.fault_reason().c_str(); }
+  const char* fault_reason_text() const { return runtime_.fault_reason().c_str(); }
 
   // Telemetry.
   const Runtime& runtime() const { return runtime_; }
@@ -203,12 +261,12 @@ class CanBoard {
   /// Station control: resets accepted and refused (the cause was still present).
   std::uint32_t resets() const { return runtime_.resets(); }
   std::uint32_t resets_refused() const { return runtime_.resets_refused(); }
-  const BoardConfig& config() const { return config_; }
+  const Config& config() const { return config_; }
 
  private:
   using Kin = typename Controller::KinematicsType;
 
-  static Kin kinematics(const BoardConfig& c) {
+  static Kin kinematics(const Config& c) {
     if constexpr (kCart == 1) {
       (void)c;
       return Kin();
@@ -217,10 +275,10 @@ class CanBoard {
     }
   }
 
-  static std::array<hal::Cia402Joint, kJoints> joints_of(const BoardConfig& c, const Buses& b) {
+  static std::array<hal::Cia402Joint, kJoints> joints_of(const Config& c, const Buses& b) {
     std::array<hal::Cia402Joint, kJoints> j{};
     for (int i = 0; i < kJoints && i < static_cast<int>(c.joints.size()); ++i) {
-      const config::JointConfig& jc = c.joints[static_cast<std::size_t>(i)];
+      const auto& jc = c.joints[static_cast<std::size_t>(i)];
       const int bus = c.joint_bus(i);
       hal::Cia402DriveConfig d{jc.node, jc.counts_per_unit(), jc.zero_counts};
       d.vendor_id = jc.vendor_id;
@@ -254,7 +312,7 @@ class CanBoard {
     return out;
   }
 
-  BoardConfig config_;
+  Config config_;
   Amps amps_;
   NoCanBus no_bus_;
   NoDatagramLink no_link_;

@@ -2,7 +2,8 @@
 // supervisor's limits and an arm's kinematics (chain, sensor and tool frames, payload). One
 // mapping for every board of the config's model (the Linux boards, 1P and arms) and for host-sim's
 // 6-dof laboratory, which states its scenario as a board config (sim::board_config_of): the lab
-// and the board over CAN run the same numbers.
+// and the board over CAN run the same numbers. `C` is a BoardConfig or a config baked into a
+// bare-metal image (baked_board.hpp): the same fields.
 #pragma once
 
 #include <algorithm>
@@ -19,8 +20,8 @@ namespace ntrfc::config {
 /// controller's parameters and the supervisor), the wrist sensor on the flange (the arm's), the
 /// tool frame {M} (tool.xyz, tool.rpy) and the payload outboard of the sensor, in the controller's
 /// scalar.
-template <class S, int N>
-SerialChainConfig<S, N> arm_kinematics(const BoardConfig& c) {
+template <class S, int N, class C>
+SerialChainConfig<S, N> arm_kinematics(const C& c) {
   const ArmDescription& arm = c.arm();
   SerialChainConfig<S, N> k;
   k.chain = arm.chain_as<S, N>();
@@ -43,8 +44,8 @@ SerialChainConfig<S, N> arm_kinematics(const BoardConfig& c) {
 
 /// The controller's parameters: gains per Cartesian axis, the FMA, the firmware PD and the limits
 /// per joint (a 0 acceleration or rate-of-change limit in the config is none).
-template <class Params, int kCart, int kJoints>
-Params controller_params(const BoardConfig& c) {
+template <class Params, int kCart, int kJoints, class C>
+Params controller_params(const C& c) {
   using S = decltype(Params{}.dt_s);
   Params p;
   p.dt_s = static_cast<S>(c.period_s());
@@ -75,8 +76,8 @@ Params controller_params(const BoardConfig& c) {
 
 /// The supervisor's limits: watchdogs in ticks of the control period, the joints' ranges and
 /// rates, the following error, the sensor's range and the contact limits.
-template <class Limits, int kCart, int kJoints>
-Limits supervisor_limits(const BoardConfig& c) {
+template <class Limits, int kCart, int kJoints, class C>
+Limits supervisor_limits(const C& c) {
   using S = decltype(Limits{}.dt_s);
   Limits l;
   l.dt_s = static_cast<S>(c.period_s());

@@ -23,13 +23,13 @@
 // (statusword bits 12 and 10); any other method never completes (there is no switch to find).
 // Faults: a momentary fault (EMCY, fault reaction, fault until a reset edge) or a persistent one
 // (a reset does not clear it while the cause is there); leaving fault sends EMCY 0x0000.
-// poll() once per millisecond.
+// poll() once per millisecond. Static memory (a fixed object dictionary), so that it builds for
+// bare metal too: the R5 plant core runs it (board/zynqmp-r5).
 #pragma once
 
+#include <array>
 #include <cstdint>
-#include <map>
-#include <string>
-#include <utility>
+#include <string_view>
 
 #include "ntrfc/hal/can/bus.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
@@ -50,11 +50,14 @@ class Cia402DriveEmulator {
     std::uint32_t revision = 0x00010000;
     std::uint32_t serial = 1;
     std::uint32_t supported_modes = 0x000000A0;  ///< 0x6502: CSP (bit 7) and homing (bit 5)
-    std::string name = "NTRFC emulated CiA 402 drive";
+    const char* name = "NTRFC emulated CiA 402 drive";  ///< 0x1008 (at most kMaxName bytes are kept)
   };
 
   Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node) : Cia402DriveEmulator(bus, node, Identity{}) {}
-  Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node, Identity id) : bus_(bus), node_(node), name_(std::move(id.name)) {
+  static constexpr std::size_t kMaxName = 47;
+
+  Cia402DriveEmulator(hal::CanBus& bus, std::uint8_t node, Identity id) : bus_(bus), node_(node) {
+    for (name_len_ = 0; id.name && name_len_ < kMaxName && id.name[name_len_] != '\0'; ++name_len_) name_[name_len_] = id.name[name_len_];
     const Access ro = Access::kRo, rw = Access::kRw;
     entry(0x1000, 0, id.device_type, 4, ro);
     entry(0x1001, 0, 0, 1, ro);  // error register
@@ -88,7 +91,7 @@ class Cia402DriveEmulator {
   void poll() {
     hal::CanFrame f;
     while (bus_.receive(f)) handle(f);
-    const std::uint32_t hb = od_[{0x1017, 0}].value;
+    const std::uint32_t hb = value_of(0x1017, 0);
     if (hb > 0 && !silent_ && nmt_ != cia301::NmtState::kBootUp && ++since_heartbeat_ >= hb) {
       since_heartbeat_ = 0;
       bus_.send(cia301::heartbeat(node_, nmt_));
@@ -114,10 +117,9 @@ class Cia402DriveEmulator {
   }
   /// Sets an object as if the drive's firmware had (tests: a drive that reports something else).
   void set_object(std::uint16_t index, std::uint8_t sub, std::uint32_t value) {
-    const auto it = od_.find({index, sub});
-    if (it != od_.end()) it->second.value = value;
+    if (Entry* e = find(index, sub)) e->value = value;
   }
-  const std::string& device_name() const { return name_; }
+  std::string_view device_name() const { return {name_.data(), name_len_}; }
   /// True once homing mode has found home (statusword bit 12 in homing mode); it stays found.
   bool homing_attained() const { return homing_ == Homing::kAttained; }
   /// 0x6061 reports this instead of mirroring 0x6060 (-1: mirror again): a drive that does not
@@ -142,18 +144,34 @@ class Cia402DriveEmulator {
   enum class Access : std::uint8_t { kRo, kRw };
   enum class Homing : std::uint8_t { kNotStarted, kInProgress, kAttained };
   struct Entry {
+    std::uint16_t index = 0;
+    std::uint8_t sub = 0;
     std::uint32_t value = 0;
     std::uint8_t size = 4;
     Access access = Access::kRw;
   };
   static constexpr std::uint32_t kModeHoming = 6;
+  static constexpr std::size_t kMaxObjects = 32;
 
+  /// Called by the constructor only, with fewer than kMaxObjects distinct objects.
   void entry(std::uint16_t index, std::uint8_t sub, std::uint32_t value, std::uint8_t size, Access a) {
-    od_[{index, sub}] = Entry{value, size, a};
+    if (od_n_ < kMaxObjects) od_[od_n_++] = Entry{index, sub, value, size, a};
   }
-  std::uint32_t mode() const { return od_.at({0x6060, 0}).value; }
+  const Entry* find(std::uint16_t index, std::uint8_t sub) const {
+    for (std::size_t i = 0; i < od_n_; ++i)
+      if (od_[i].index == index && od_[i].sub == sub) return &od_[i];
+    return nullptr;
+  }
+  Entry* find(std::uint16_t index, std::uint8_t sub) {
+    return const_cast<Entry*>(static_cast<const Cia402DriveEmulator*>(this)->find(index, sub));
+  }
+  std::uint32_t value_of(std::uint16_t index, std::uint8_t sub) const {
+    const Entry* e = find(index, sub);
+    return e ? e->value : 0;
+  }
+  std::uint32_t mode() const { return value_of(0x6060, 0); }
   bool synchronous_rpdo() const {
-    const std::uint32_t t = od_.at({0x1400, 2}).value;
+    const std::uint32_t t = value_of(0x1400, 2);
     return t >= 1 && t <= 240;
   }
   std::uint16_t statusword() const {
@@ -173,10 +191,10 @@ class Cia402DriveEmulator {
     else if (sub == 0 && index == 0x6064) v = static_cast<std::uint32_t>(position_);
     else if (sub == 0 && index == 0x607A) v = static_cast<std::uint32_t>(target_);
     else {
-      const auto it = od_.find({index, sub});
-      if (it == od_.end()) return false;
-      v = it->second.value;
-      n = it->second.size;
+      const Entry* e = find(index, sub);
+      if (!e) return false;
+      v = e->value;
+      n = e->size;
     }
     if (size) *size = n;
     return true;
@@ -233,9 +251,9 @@ class Cia402DriveEmulator {
       return;
     }
     if ((cw & 0x10) && !(prev_cw & 0x10)) {
-      const std::uint32_t method = od_.at({0x6098, 0}).value & 0xFFu;
+      const std::uint32_t method = value_of(0x6098, 0) & 0xFFu;
       if (method == 35 || method == 37) {
-        position_ = static_cast<std::int32_t>(od_.at({0x607C, 0}).value);
+        position_ = static_cast<std::int32_t>(value_of(0x607C, 0));
         target_ = rx_target_ = position_;
         homing_ = Homing::kAttained;
       } else {
@@ -276,15 +294,15 @@ class Cia402DriveEmulator {
     } else if (index == 0x607A && sub == 0) {
       target_ = rx_target_ = static_cast<std::int32_t>(value);
     } else {
-      const auto it = od_.find({index, sub});
-      if (it == od_.end()) {
+      Entry* e = find(index, sub);
+      if (!e) {
         std::uint32_t v;
         const bool exists = read_value(index, sub, v) || (index == 0x1008 && sub == 0);
         return sdo_abort(index, sub, exists ? 0x06010002u : 0x06020000u);
       }
-      if (it->second.access == Access::kRo) return sdo_abort(index, sub, 0x06010002u);  // read only
-      if (it->second.size != size) return sdo_abort(index, sub, 0x06070010u);           // length
-      it->second.value = value;
+      if (e->access == Access::kRo) return sdo_abort(index, sub, 0x06010002u);  // read only
+      if (e->size != size) return sdo_abort(index, sub, 0x06070010u);           // length
+      e->value = value;
     }
     const std::uint8_t d[8] = {0x60, f.data[1], f.data[2], sub, 0, 0, 0, 0};
     bus_.send(hal::CanFrame::standard(cia301::kSdoTxBase + node_, 8, d));
@@ -292,19 +310,19 @@ class Cia402DriveEmulator {
 
   void upload(std::uint16_t index, std::uint8_t sub) {
     std::uint8_t d[8] = {0x40, static_cast<std::uint8_t>(index), static_cast<std::uint8_t>(index >> 8), sub, 0, 0, 0, 0};
-    if (index == 0x1008 && sub == 0 && name_.size() > 4) {  // segmented: the size, then the segments
+    if (index == 0x1008 && sub == 0 && name_len_ > 4) {  // segmented: the size, then the segments
       d[0] = 0x41;
-      cia301::put_le(d + 4, static_cast<std::uint32_t>(name_.size()), 4);
+      cia301::put_le(d + 4, static_cast<std::uint32_t>(name_len_), 4);
       segmented_ = true;
       seg_offset_ = 0;
       seg_toggle_ = false;
       seg_index_ = index;
       seg_sub_ = sub;
-    } else if (index == 0x1008 && sub == 0 && name_.empty()) {
+    } else if (index == 0x1008 && sub == 0 && name_len_ == 0) {
       d[0] = 0x4F;  // one byte, NUL
     } else if (index == 0x1008 && sub == 0) {
-      d[0] = static_cast<std::uint8_t>(0x43 | ((4 - name_.size()) << 2));
-      for (std::size_t i = 0; i < name_.size(); ++i) d[4 + i] = static_cast<std::uint8_t>(name_[i]);
+      d[0] = static_cast<std::uint8_t>(0x43 | ((4 - name_len_) << 2));
+      for (std::size_t i = 0; i < name_len_; ++i) d[4 + i] = static_cast<std::uint8_t>(name_[i]);
     } else {
       std::uint32_t v = 0;
       std::uint8_t n = 4;
@@ -319,11 +337,11 @@ class Cia402DriveEmulator {
     if (!segmented_) return sdo_abort(0, 0, 0x05040001u);
     if (toggle != seg_toggle_) return sdo_abort(seg_index_, seg_sub_, 0x05030000u);  // toggle bit
     std::uint8_t d[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    const std::size_t left = name_.size() - seg_offset_;
+    const std::size_t left = name_len_ - seg_offset_;
     const std::size_t n = left < 7 ? left : 7;
     for (std::size_t i = 0; i < n; ++i) d[1 + i] = static_cast<std::uint8_t>(name_[seg_offset_ + i]);
     seg_offset_ += n;
-    const bool last = seg_offset_ == name_.size();
+    const bool last = seg_offset_ == name_len_;
     d[0] = static_cast<std::uint8_t>((toggle ? 0x10 : 0x00) | ((7 - n) << 1) | (last ? 0x01 : 0x00));
     seg_toggle_ = !seg_toggle_;
     if (last) segmented_ = false;
@@ -332,8 +350,10 @@ class Cia402DriveEmulator {
 
   hal::CanBus& bus_;
   std::uint8_t node_;
-  std::string name_;
-  std::map<std::pair<std::uint16_t, std::uint8_t>, Entry> od_;
+  std::array<char, kMaxName> name_{};
+  std::size_t name_len_ = 0;
+  std::array<Entry, kMaxObjects> od_{};
+  std::size_t od_n_ = 0;
   cia301::NmtState nmt_ = cia301::NmtState::kBootUp;
   cia402::State state_ = cia402::State::kSwitchOnDisabled;
   Homing homing_ = Homing::kNotStarted;

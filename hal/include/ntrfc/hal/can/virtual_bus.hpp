@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/hal/can/rx_queue.hpp"
 
 namespace ntrfc::hal {
 
@@ -18,46 +19,16 @@ class VirtualCanBus {
   class Endpoint final : public CanBus {
    public:
     bool send(const CanFrame& frame) override { return bus_ && bus_->deliver(*this, frame); }
-    bool receive(CanFrame& frame) override {
-      if (count_ == 0) return false;
-      frame = queue_[head_];
-      head_ = (head_ + 1) % kQueue;
-      --count_;
-      return true;
-    }
-    bool set_filters(const CanFilter* filters, std::size_t n) override {
-      if (n > kMaxFilters) return false;
-      for (std::size_t i = 0; i < n; ++i) filters_[i] = filters[i];
-      n_filters_ = n;
-      return true;
-    }
+    bool receive(CanFrame& frame) override { return rx_.pop(frame); }
+    bool set_filters(const CanFilter* filters, std::size_t n) override { return rx_.set_filters(filters, n); }
     CanBusState state() const override { return bus_ ? bus_->state_ : CanBusState::kBusOff; }
-    std::size_t pending() const { return count_; }
-    std::uint64_t dropped() const { return dropped_; }
+    std::size_t pending() const { return rx_.pending(); }
+    std::uint64_t dropped() const { return rx_.dropped(); }
 
    private:
     friend class VirtualCanBus;
-    bool accepts(const CanFrame& f) const {
-      if (n_filters_ == 0) return true;
-      for (std::size_t i = 0; i < n_filters_; ++i) {
-        if (filters_[i].accepts(f)) return true;
-      }
-      return false;
-    }
-    void push(const CanFrame& f) {
-      if (count_ == kQueue) {
-        ++dropped_;
-        return;
-      }
-      queue_[(head_ + count_) % kQueue] = f;
-      ++count_;
-    }
     VirtualCanBus* bus_ = nullptr;
-    std::array<CanFrame, kQueue> queue_{};
-    std::size_t head_ = 0, count_ = 0;
-    std::array<CanFilter, kMaxFilters> filters_{};
-    std::size_t n_filters_ = 0;
-    std::uint64_t dropped_ = 0;
+    CanRxQueue<kQueue, kMaxFilters> rx_;
   };
 
   /// Attach an endpoint (owned by the caller, must outlive the bus). False if the bus is full.
@@ -89,7 +60,7 @@ class VirtualCanBus {
     if (tap_) tap_(tap_ctx_, f);
     for (std::size_t i = 0; i < n_nodes_ && !cut_; ++i) {
       Endpoint* e = nodes_[i];
-      if (e != &from && e->accepts(f)) e->push(f);
+      if (e != &from && e->rx_.accepts(f)) e->rx_.push(f);
     }
     return true;
   }
