@@ -1,5 +1,7 @@
 # The Zynq UltraScale+ Cortex-R5F board (configured only by board/toolchains/cortex-r5f.cmake):
 #   ntrfc-r5-can-selftest   the ZynqMP CAN driver on both controllers of the SoC, on one QEMU bus
+#   ntrfc-r5-board-1p       the 1P board on rpu-cpu[0] through CAN0 (config/board_1p.hpp, baked)
+#   ntrfc-r5-plant-1p       its plant, drive, sensor and station on rpu-cpu[1] through CAN1
 # Each image links the runtime (start-up, UART0, TTC0, semihosting exit, fault handlers, heap
 # traps) and the linker script, and runs under qemu-system-aarch64 -M xlnx-zcu102 (qemu-run)
 # started by the AArch64 PSCI stub, which this build makes with Debian's aarch64-linux-gnu-gcc.
@@ -8,16 +10,28 @@ find_program(AARCH64_GCC aarch64-linux-gnu-gcc REQUIRED)
 set(qemu_run ${CMAKE_CURRENT_SOURCE_DIR}/qemu-run)
 set(check_no_heap ${PROJECT_SOURCE_DIR}/board/cortex-m/check-no-heap)
 set(NTRFC_R5A_ORIGIN 0x00100000)
+set(NTRFC_R5B_ORIGIN 0x00300000)
 
-# The stub: starts rpu-cpu[0] at the first R5 image's origin (one image a test, so far).
+# The stubs: start rpu-cpu[0] at the first R5 image's origin, and (r5_stub_two.elf) rpu-cpu[1]
+# at the second's.
 set(stub ${CMAKE_CURRENT_BINARY_DIR}/r5_stub.elf)
-add_custom_command(OUTPUT ${stub}
-  COMMAND ${AARCH64_GCC} -nostdlib -static -Wl,-Ttext=0x00010000 -Wl,--build-id=none
-          -Wl,--defsym=R5A_ENTRY=${NTRFC_R5A_ORIGIN} -Wl,--defsym=R5B_ENTRY=0
-          -o ${stub} ${CMAKE_CURRENT_SOURCE_DIR}/stub/psci_stub.S
-  DEPENDS stub/psci_stub.S
-  COMMENT "Building the AArch64 stub that starts the R5 (PSCI CPU_ON)" VERBATIM)
-add_custom_target(ntrfc-r5-stub ALL DEPENDS ${stub})
+set(stub_two ${CMAKE_CURRENT_BINARY_DIR}/r5_stub_two.elf)
+foreach(s IN ITEMS one two)
+  if(s STREQUAL one)
+    set(out ${stub})
+    set(b_entry 0)
+  else()
+    set(out ${stub_two})
+    set(b_entry ${NTRFC_R5B_ORIGIN})
+  endif()
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${AARCH64_GCC} -nostdlib -static -Wl,-Ttext=0x00010000 -Wl,--build-id=none
+            -Wl,--defsym=R5A_ENTRY=${NTRFC_R5A_ORIGIN} -Wl,--defsym=R5B_ENTRY=${b_entry}
+            -o ${out} ${CMAKE_CURRENT_SOURCE_DIR}/stub/psci_stub.S
+    DEPENDS stub/psci_stub.S
+    COMMENT "Building the AArch64 stub that starts the R5s (PSCI CPU_ON)" VERBATIM)
+endforeach()
+add_custom_target(ntrfc-r5-stub ALL DEPENDS ${stub} ${stub_two})
 
 add_library(ntrfc_r5_runtime OBJECT src/startup.S src/start.cpp src/runtime.cpp)
 target_include_directories(ntrfc_r5_runtime PUBLIC include)
@@ -47,3 +61,39 @@ add_test(NAME r5_fault_trap COMMAND ${qemu_run} --timeout 30 ${stub} $<TARGET_FI
 set_tests_properties(r5_fault_trap PROPERTIES TIMEOUT 60
   PASS_REGULAR_EXPRESSION "ntrfc-r5: FAULT undefined instruction at 0x001[0-9A-F]+"
   FAIL_REGULAR_EXPRESSION "returned")
+
+# The 1P paper scenario end to end: the board on rpu-cpu[0] (CAN0), the plant core on rpu-cpu[1]
+# (CAN1), one QEMU bus; the board's exit status is the test's, the plant core writes the capture.
+set(r5_config ${CMAKE_CURRENT_SOURCE_DIR}/config)
+ntrfc_r5_image(ntrfc-r5-board-1p ${NTRFC_R5A_ORIGIN} src/board_1p.cpp)
+target_include_directories(ntrfc-r5-board-1p PRIVATE ${r5_config})
+ntrfc_r5_image(ntrfc-r5-plant-1p ${NTRFC_R5B_ORIGIN} src/plant_1p.cpp ${PROJECT_SOURCE_DIR}/host-sim/src/plant_1p.cpp)
+target_include_directories(ntrfc-r5-plant-1p PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
+# RUN_SERIAL: the two cores are two busy host threads; the capture is decoded by tshark after.
+set(r5_1p_capture ${CMAKE_CURRENT_BINARY_DIR}/r5_1p.pcap)
+add_test(NAME r5_1p_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${r5_1p_capture})
+add_test(NAME r5_1p_paper COMMAND ${qemu_run} --timeout 120 ${stub_two} $<TARGET_FILE:ntrfc-r5-board-1p> $<TARGET_FILE:ntrfc-r5-plant-1p>)
+add_test(NAME r5_1p_capture COMMAND ${PROJECT_SOURCE_DIR}/tests/board/tshark_r5_1p.sh ${r5_1p_capture})
+set_tests_properties(r5_1p_clean PROPERTIES FIXTURES_SETUP r5_1p_clean)
+set_tests_properties(r5_1p_paper PROPERTIES TIMEOUT 150 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "ntrfc-r5 board: passed"
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} FIXTURES_REQUIRED r5_1p_clean FIXTURES_SETUP r5_1p_run)
+set_tests_properties(r5_1p_capture PROPERTIES FIXTURES_REQUIRED r5_1p_run)
+
+# The injected fault: the drive's heartbeats stop at 3 s, in contact; the board must stop on it and
+# the drive take the quick stop within two periods of the heartbeat timeout.
+ntrfc_r5_image(ntrfc-r5-board-1p-hb-loss ${NTRFC_R5A_ORIGIN} src/board_1p.cpp)
+target_include_directories(ntrfc-r5-board-1p-hb-loss PRIVATE ${r5_config})
+target_compile_definitions(ntrfc-r5-board-1p-hb-loss PRIVATE NTRFC_R5_EXPECT_HEARTBEAT_LOSS=1)
+ntrfc_r5_image(ntrfc-r5-plant-1p-hb-loss ${NTRFC_R5B_ORIGIN} src/plant_1p.cpp ${PROJECT_SOURCE_DIR}/host-sim/src/plant_1p.cpp)
+target_include_directories(ntrfc-r5-plant-1p-hb-loss PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
+target_compile_definitions(ntrfc-r5-plant-1p-hb-loss PRIVATE NTRFC_R5_HEARTBEAT_LOSS_S=3.0 NTRFC_R5_CAPTURE="r5_1p_hb_loss.pcap")
+add_test(NAME r5_1p_heartbeat_loss COMMAND ${qemu_run} --timeout 60 ${stub_two} $<TARGET_FILE:ntrfc-r5-board-1p-hb-loss> $<TARGET_FILE:ntrfc-r5-plant-1p-hb-loss>)
+set_tests_properties(r5_1p_heartbeat_loss PROPERTIES TIMEOUT 90 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "ntrfc-r5 board: passed"
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The board's tick in instructions (qemu -icount shift=0: one instruction a nanosecond), on one core
+# with the plant's composition answering after each tick, untimed.
+ntrfc_r5_image(ntrfc-r5-cost-1p ${NTRFC_R5A_ORIGIN} src/cost_1p.cpp ${PROJECT_SOURCE_DIR}/host-sim/src/plant_1p.cpp)
+target_include_directories(ntrfc-r5-cost-1p PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
+add_test(NAME r5_1p_cost COMMAND ${qemu_run} --timeout 120 --icount 0 ${stub} $<TARGET_FILE:ntrfc-r5-cost-1p>)
+set_tests_properties(r5_1p_cost PROPERTIES TIMEOUT 150 PASS_REGULAR_EXPRESSION "ntrfc-r5 cost: done")

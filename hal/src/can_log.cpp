@@ -5,6 +5,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "ntrfc/hal/can/pcap_format.hpp"
+
 namespace ntrfc::hal {
 namespace {
 
@@ -13,13 +15,6 @@ int hex_value(char c) {
   if (c >= 'A' && c <= 'F') return c - 'A' + 10;
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
   return -1;
-}
-
-void put_be32(std::uint8_t* p, std::uint32_t v) {
-  p[0] = static_cast<std::uint8_t>(v >> 24);
-  p[1] = static_cast<std::uint8_t>(v >> 16);
-  p[2] = static_cast<std::uint8_t>(v >> 8);
-  p[3] = static_cast<std::uint8_t>(v);
 }
 
 std::uint32_t get32(const std::uint8_t* p, bool swap) {
@@ -162,14 +157,9 @@ std::string PcapWriter::open(const std::string& path) {
   close();
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) return path + ": " + std::strerror(errno);
-  // Global header, native byte order: magic, version 2.4, zone 0, sigfigs 0, snaplen, linktype.
-  const std::uint32_t magic = 0xa1b2c3d4u, zone = 0, sigfigs = 0, snaplen = 16, link = kLinkTypeCanSocketCan;
-  const std::uint16_t major = 2, minor = 4;
-  bool ok = std::fwrite(&magic, 4, 1, file_) == 1 && std::fwrite(&major, 2, 1, file_) == 1 &&
-            std::fwrite(&minor, 2, 1, file_) == 1 && std::fwrite(&zone, 4, 1, file_) == 1 &&
-            std::fwrite(&sigfigs, 4, 1, file_) == 1 && std::fwrite(&snaplen, 4, 1, file_) == 1 &&
-            std::fwrite(&link, 4, 1, file_) == 1;
-  if (!ok) {
+  std::uint8_t h[pcap::kGlobalHeaderBytes];
+  pcap::global_header(h);
+  if (std::fwrite(h, 1, sizeof h, file_) != sizeof h) {
     close();
     return path + ": write failed";
   }
@@ -178,16 +168,9 @@ std::string PcapWriter::open(const std::string& path) {
 
 bool PcapWriter::write(const CanFrame& f) {
   if (!file_) return false;
-  const std::uint32_t sec = static_cast<std::uint32_t>(f.timestamp_ns / 1000000000ull);
-  const std::uint32_t usec = static_cast<std::uint32_t>((f.timestamp_ns % 1000000000ull) / 1000ull);
-  const std::uint32_t len = 16;
-  std::uint8_t rec[16] = {0};
-  put_be32(rec, f.id);  // SocketCAN identifier and flags, network byte order
-  rec[4] = f.len;
-  for (int i = 0; i < 8; ++i) rec[8 + i] = f.data[static_cast<size_t>(i)];
-  return std::fwrite(&sec, 4, 1, file_) == 1 && std::fwrite(&usec, 4, 1, file_) == 1 &&
-         std::fwrite(&len, 4, 1, file_) == 1 && std::fwrite(&len, 4, 1, file_) == 1 &&
-         std::fwrite(rec, 1, 16, file_) == 16;
+  std::uint8_t rec[pcap::kRecordBytes];
+  pcap::record(f, rec);
+  return std::fwrite(rec, 1, sizeof rec, file_) == sizeof rec;
 }
 
 void PcapWriter::close() {
@@ -220,7 +203,7 @@ bool read_pcap(const std::string& path, std::vector<CanFrame>& frames, std::stri
     return false;
   }
   const std::uint32_t link = get32(hdr + 20, swap);
-  if (link != PcapWriter::kLinkTypeCanSocketCan) {
+  if (link != pcap::kLinkTypeCanSocketCan) {
     error = path + ": link type " + std::to_string(link) + ", expected 227 (CAN_SOCKETCAN)";
     return false;
   }

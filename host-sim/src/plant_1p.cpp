@@ -2,10 +2,26 @@
 
 #include <cmath>
 
-#include <unsupported/Eigen/MatrixFunctions>
-
 namespace ntrfc::sim {
 namespace {
+
+// exp(A) by scaling and squaring: A / 2^s with its 1-norm at most 1/2, the Taylor series to
+// order 18 (truncation below 1e-22), squared s times. Fixed 3x3 and no heap, so that the
+// plant builds for bare metal too (the R5 plant core); Eigen's MatrixFunctions can reach malloc.
+Eigen::Matrix3d expm(const Eigen::Matrix3d& A) {
+  const double norm = A.cwiseAbs().colwise().sum().maxCoeff();
+  int s = 0;
+  double scale = 1.0;
+  for (; norm * scale > 0.5 && s < 64; ++s) scale *= 0.5;
+  const Eigen::Matrix3d X = A * scale;
+  Eigen::Matrix3d term = Eigen::Matrix3d::Identity(), sum = Eigen::Matrix3d::Identity();
+  for (int k = 1; k <= 18; ++k) {
+    term = (term * X) / static_cast<double>(k);
+    sum += term;
+  }
+  for (int i = 0; i < s; ++i) sum = (sum * sum).eval();
+  return sum;
+}
 
 // The plant in one regime is z' = A z + e2 u with z = (L_A, L_A') and u an acceleration.
 // exp([[A, e2], [0, 0]] h) = [[Phi, gamma], [0, 1]]: the exact zero-order-hold transition.
@@ -16,7 +32,7 @@ void transition(const Plant1PParams& p, bool contact, double h, Eigen::Matrix2d&
   M(1, 1) = -(p.c_A + (contact ? p.c_E : 0.0)) / p.m;
   M(1, 0) = contact ? -p.k_E / p.m : 0.0;
   M(1, 2) = 1.0;
-  const Eigen::Matrix3d E = (M * h).exp();
+  const Eigen::Matrix3d E = expm(M * h);
   phi = E.topLeftCorner<2, 2>();
   gamma = E.topRightCorner<2, 1>();
 }

@@ -12,6 +12,8 @@
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/clock.hpp"
 #include "ntrfc/r5/one_bus.hpp"
+#include "ntrfc/r5/one_bus_plant.hpp"
+#include "ntrfc/r5/self_test.hpp"
 #include "ntrfc/sim/station_1p.hpp"
 #include "plant_1p_paper.hpp"
 
@@ -93,6 +95,17 @@ TEST(BakedBoard, WhatAnImageCannotHaveIsRefusedInOneLine) {
   c = load(kR5Config1P);
   c.master_transport = config::BoardConfig::MasterTransport::kUdp;
   EXPECT_EQ(config::check_bakeable(c, 1), "master.transport: \"udp\" is Ethernet; an image has CAN only");
+}
+
+TEST(R5SelfTest, PassesOnTheBakedConfigAndFailsOnOneTheControllerRefuses) {
+  config::BakedBoard<1> c = baked::board_1p();
+  EXPECT_TRUE(r5::controller_self_test<board::Controller1P>(c));
+  config::BakedBoard<1> refused = c;
+  refused.joints[0].min = 0.5;  // above max: the controller refuses its joint limits
+  EXPECT_FALSE(r5::controller_self_test<board::Controller1P>(refused));
+  config::BakedBoard<1> nan_gain = c;
+  nan_gain.k_F[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(r5::controller_self_test<board::Controller1P>(nan_gain));
 }
 
 /// The two R5 cores' compositions on one in-process bus, ticked as the images tick.

@@ -47,3 +47,8 @@ foreach(preset ${cross_presets})
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cross_${preset} PROPERTIES TIMEOUT 600)
 endforeach()
+# The R5 run is two busy host threads on real time (board/zynqmp-r5: r5_1p_paper): nothing else
+# beside it.
+if(TARGET cross-zynqmp-r5)
+  set_tests_properties(cross_zynqmp-r5 PROPERTIES RUN_SERIAL ON)
+endif()

@@ -40,7 +40,7 @@ inline ntrfc::config::BakedBoard<1> board_1p() {
   c.ft_matrix.fill(std::numeric_limits<double>::quiet_NaN());
   c.ft_counts_per_force = 0x1u;
   c.ft_counts_per_torque = 0x1u;
-  c.ft_stale_ticks = 2;
+  c.ft_stale_ticks = 25;
   c.ft_tare = true;
   c.ft_tare_ticks = 0;
   c.master_base_id = 0x300u;

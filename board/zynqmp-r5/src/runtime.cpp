@@ -3,6 +3,7 @@
 #include "ntrfc/r5/runtime.hpp"
 
 #include <cstddef>
+#include <new>
 
 namespace ntrfc::r5 {
 namespace {
@@ -12,6 +13,8 @@ volatile std::uint32_t& reg(std::uint32_t addr) { return *reinterpret_cast<volat
 constexpr std::uint32_t kUart0 = 0xFF000000u, kUartCr = 0x00, kUartSr = 0x2C, kUartFifo = 0x30;
 constexpr std::uint32_t kUartCrTxEnable = 0x10, kUartCrRxDisable = 0x04 /* RXDIS: the console only talks */;
 constexpr std::uint32_t kUartSrTxFull = 1u << 4;
+// TTC0's counter n (0..2): its clock control at 0x00 + 4n, counter control at 0x0C + 4n, value
+// at 0x18 + 4n (UG1085, TTC registers).
 constexpr std::uint32_t kTtc0 = 0xFF110000u, kTtcClk = 0x00, kTtcCntCtrl = 0x0C, kTtcValue = 0x18;
 constexpr std::uint32_t kTtcPrescale16 = (3u << 1) | 1u;  // PS_V = 3: 2^(3+1) = 16; PS_EN
 constexpr std::uint32_t kTtcCountUp = 0x00;                // counter enabled, counting up, no reset
@@ -23,7 +26,8 @@ int semihost(int op, const void* arg) {
   __asm volatile("svc 0x123456" : "+r"(r0) : "r"(r1) : "memory");
   return r0;
 }
-constexpr int kSysExitExtended = 0x20;
+constexpr int kSysOpen = 0x01, kSysClose = 0x02, kSysWrite = 0x05, kSysExitExtended = 0x20;
+constexpr std::uint32_t kOpenWriteBinary = 5;  // fopen mode "wb"
 constexpr std::uint32_t kAdpStoppedApplicationExit = 0x20026;
 
 }  // namespace
@@ -54,16 +58,32 @@ std::uint32_t mpidr() {
   return v;
 }
 
+int host_open_write(const char* path) {
+  std::uint32_t len = 0;
+  while (len < 255 && path[len] != '\0') ++len;
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(path)), kOpenWriteBinary, len};
+  return semihost(kSysOpen, block);
+}
+bool host_write(int handle, const void* data, std::uint32_t bytes) {
+  const std::uint32_t block[3] = {static_cast<std::uint32_t>(handle), static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(data)), bytes};
+  return semihost(kSysWrite, block) == 0;  // the bytes not written
+}
+void host_close(int handle) {
+  const std::uint32_t block[1] = {static_cast<std::uint32_t>(handle)};
+  semihost(kSysClose, block);
+}
+
 void TtcClock::start() {
-  reg(kTtc0 + kTtcClk) = kTtcPrescale16;
-  reg(kTtc0 + kTtcCntCtrl) = kTtcReset;
-  reg(kTtc0 + kTtcCntCtrl) = kTtcCountUp;
-  last_ = static_cast<std::uint16_t>(reg(kTtc0 + kTtcValue));
+  const std::uint32_t n = 4 * counter_;
+  reg(kTtc0 + kTtcClk + n) = kTtcPrescale16;
+  reg(kTtc0 + kTtcCntCtrl + n) = kTtcReset;
+  reg(kTtc0 + kTtcCntCtrl + n) = kTtcCountUp;
+  last_ = static_cast<std::uint16_t>(reg(kTtc0 + kTtcValue + n));
   counts_ = 0;
 }
 
 std::uint64_t TtcClock::now_ns() const {
-  const auto v = static_cast<std::uint16_t>(reg(kTtc0 + kTtcValue));
+  const auto v = static_cast<std::uint16_t>(reg(kTtc0 + kTtcValue + 4 * counter_));
   counts_ += static_cast<std::uint16_t>(v - last_);  // modulo 2^16: one wrap at most between reads
   last_ = v;
   return static_cast<std::uint64_t>(static_cast<double>(counts_) * (1e9 / kHz));
@@ -135,6 +155,11 @@ extern "C" {
   ntrfc::r5::exit(3);
 }
 
+// Static objects are never destroyed on a board that never exits: their destructors are not
+// registered (no atexit list, no heap for it).
+void* __dso_handle = &__dso_handle;
+int __cxa_atexit(void (*)(void*), void*, void*) { return 0; }
+
 // No heap: these exist only so that a link that needs them fails the no-heap check by name.
 [[noreturn]] void ntrfc_r5_heap_trap() {
   ntrfc::r5::Line().s("ntrfc-r5: FAULT heap use").out();
@@ -154,3 +179,11 @@ void operator delete(void*) noexcept { ntrfc_r5_heap_trap(); }
 void operator delete[](void*) noexcept { ntrfc_r5_heap_trap(); }
 void operator delete(void*, std::size_t) noexcept { ntrfc_r5_heap_trap(); }
 void operator delete[](void*, std::size_t) noexcept { ntrfc_r5_heap_trap(); }
+// The aligned forms: a polymorphic class holding aligned (Eigen) members has a deleting destructor
+// that names them, and the C++ library's own would call free.
+void* operator new(std::size_t, std::align_val_t) { ntrfc_r5_heap_trap(); }
+void* operator new[](std::size_t, std::align_val_t) { ntrfc_r5_heap_trap(); }
+void operator delete(void*, std::align_val_t) noexcept { ntrfc_r5_heap_trap(); }
+void operator delete[](void*, std::align_val_t) noexcept { ntrfc_r5_heap_trap(); }
+void operator delete(void*, std::size_t, std::align_val_t) noexcept { ntrfc_r5_heap_trap(); }
+void operator delete[](void*, std::size_t, std::align_val_t) noexcept { ntrfc_r5_heap_trap(); }

@@ -211,7 +211,7 @@ class CanBoard {
       ++held_steps_;  // an input was stale or invalid: the step held theta_C and measured nothing
       return;
     }
-    f_ring_[valid_steps_ % kWindow] = r.out.F_M.template cast<double>();
+    f_ring_[static_cast<std::size_t>(valid_steps_ % kWindow)] = r.out.F_M.template cast<double>();
     ++valid_steps_;
     xdot_C_ = (r.out.xdot_M + r.out.xdot_F).template cast<double>();  // s xdot_C: the operator's part of the sum
   }
@@ -248,7 +248,7 @@ class CanBoard {
     const std::uint64_t n = valid_steps_ < static_cast<std::uint64_t>(window) ? valid_steps_ : static_cast<std::uint64_t>(window);
     if (window <= 0 || n == 0 || n > static_cast<std::uint64_t>(kWindow)) return Cart::Constant(NAN);
     Cart sum = Cart::Zero();
-    for (std::uint64_t k = 1; k <= n; ++k) sum += f_ring_[(valid_steps_ - k) % kWindow];
+    for (std::uint64_t k = 1; k <= n; ++k) sum += f_ring_[static_cast<std::size_t>((valid_steps_ - k) % kWindow)];
     return sum / static_cast<double>(n);
   }
   double mean_F_M(int window, int axis = 0) const { return mean_F_M_all(window)(axis); }

@@ -32,6 +32,7 @@
 #include <string_view>
 
 #include "ntrfc/hal/can/bus.hpp"
+#include "ntrfc/hal/clock.hpp"
 #include "ntrfc/hal/canopen/cia301.hpp"
 #include "ntrfc/hal/canopen/cia402.hpp"
 
@@ -92,11 +93,26 @@ class Cia402DriveEmulator {
     hal::CanFrame f;
     while (bus_.receive(f)) handle(f);
     const std::uint32_t hb = value_of(0x1017, 0);
+    if (clock_) {  // heartbeats by the clock: every 0x1017 ms, however often poll() runs
+      const std::uint64_t now = clock_->now_ns();
+      if (hb == 0 || silent_ || nmt_ == cia301::NmtState::kBootUp) {
+        next_heartbeat_ns_ = 0;
+      } else if (next_heartbeat_ns_ == 0 || now >= next_heartbeat_ns_) {
+        if (next_heartbeat_ns_ != 0 && bus_.send(cia301::heartbeat(node_, nmt_))) last_heartbeat_ns_ = now;
+        next_heartbeat_ns_ = now + 1000000ull * hb;
+      }
+      return;
+    }
     if (hb > 0 && !silent_ && nmt_ != cia301::NmtState::kBootUp && ++since_heartbeat_ >= hb) {
       since_heartbeat_ = 0;
       bus_.send(cia301::heartbeat(node_, nmt_));
     }
   }
+  /// Heartbeats by this clock instead of one poll() a millisecond (a plant core that polls
+  /// continuously).
+  void set_clock(const hal::Clock* clock) { clock_ = clock; }
+  /// With a clock: when the last heartbeat was sent (0: none yet).
+  std::uint64_t last_heartbeat_ns() const { return last_heartbeat_ns_; }
 
   std::uint8_t node() const { return node_; }
   cia402::State state() const { return state_; }
@@ -360,6 +376,8 @@ class Cia402DriveEmulator {
   std::uint16_t controlword_ = 0, prev_controlword_ = 0;
   std::int32_t target_ = 0, rx_target_ = 0, position_ = 0;
   std::uint32_t since_heartbeat_ = 0;
+  const hal::Clock* clock_ = nullptr;
+  std::uint64_t next_heartbeat_ns_ = 0, last_heartbeat_ns_ = 0;
   std::uint64_t syncs_ = 0;
   std::uint16_t rejected_ = 0;
   bool silent_ = false, fault_event_ = false, cause_ = false, ideal_ = true, sdo_silent_ = false;

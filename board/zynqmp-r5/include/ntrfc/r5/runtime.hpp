@@ -18,19 +18,28 @@ void uart_write(const char* s);
 std::uint32_t midr();
 std::uint32_t mpidr();
 
-/// TTC0's counter 1 (0xFF110000) as a 64-bit nanosecond clock: 133.33 MHz / 16 = 8.33 MHz, 120 ns
-/// a count; the 16-bit counter wraps every 7.9 ms and is extended in software, so it must be read
-/// at least every 3.9 ms (every control tick reads it).
+/// One of TTC0's three counters (0xFF110000) as a 64-bit nanosecond clock: 133.33 MHz / 16 =
+/// 8.33 MHz, 120 ns a count; the 16-bit counter wraps every 7.9 ms and is extended in software,
+/// so it must be read at least every 3.9 ms (every control tick reads it). The board core uses
+/// counter 0, the plant core counter 1: each starts its own.
 class TtcClock final : public hal::Clock {
  public:
   static constexpr double kHz = 133333333.0 / 16.0;
+  explicit TtcClock(int counter = 0) : counter_(counter < 0 || counter > 2 ? 0u : static_cast<std::uint32_t>(counter)) {}
   void start();
   std::uint64_t now_ns() const override;
 
  private:
+  std::uint32_t counter_;
   mutable std::uint64_t counts_ = 0;
   mutable std::uint16_t last_ = 0;
 };
+
+/// Semihosting files on the host QEMU runs on (relative to its working directory): open for
+/// writing ("wb"), write, close. A handle < 0 is a failed open.
+int host_open_write(const char* path);
+bool host_write(int handle, const void* data, std::uint32_t bytes);
+void host_close(int handle);
 
 /// One line of console output, built without the heap or printf.
 class Line {

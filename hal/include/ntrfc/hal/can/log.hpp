@@ -24,7 +24,6 @@ bool read_candump_file(const std::string& path, std::vector<CanFrame>& frames, s
 
 class PcapWriter {
  public:
-  static constexpr std::uint32_t kLinkTypeCanSocketCan = 227;
   PcapWriter() = default;
   PcapWriter(const PcapWriter&) = delete;
   PcapWriter& operator=(const PcapWriter&) = delete;

@@ -345,6 +345,8 @@ class Cia402Master {
   }
   std::int32_t target_counts(int i) const { return st_[static_cast<std::size_t>(i)].target_counts; }
   /// TPDO1s received from drive i so far.
+  /// When drive i's last heartbeat arrived (us of the board's clock).
+  std::uint64_t last_heartbeat_us(int i) const { return heartbeats_.last_us(i); }
   std::uint64_t tpdo_count(int i) const { return st_[static_cast<std::size_t>(i)].tpdos; }
   /// Drive i's manufacturer device name (0x1008) as read at bring-up: at most kNameCapacity
   /// characters (a longer name is cut), anything but printable ASCII shown as '?'; "" until read.

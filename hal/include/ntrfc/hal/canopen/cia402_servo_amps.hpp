@@ -239,6 +239,8 @@ class Cia402ServoAmps final : public ServoAmplifiers<Scalar, N> {
   int slot_of(int j) const { return where_[static_cast<std::size_t>(j)].slot; }
   std::uint16_t statusword(int j) const { return master_of(j).statusword(slot_of(j)); }
   std::uint64_t tpdos(int j) const { return master_of(j).tpdo_count(slot_of(j)); }
+  /// When joint j's drive's last heartbeat arrived (us of the board's clock).
+  std::uint64_t last_heartbeat_us(int j) const { return master_of(j).last_heartbeat_us(slot_of(j)); }
   double position_rad(int j) const { return master_of(j).position_rad(slot_of(j)); }
 
  private:

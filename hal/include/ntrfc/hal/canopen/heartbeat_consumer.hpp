@@ -37,6 +37,8 @@ class HeartbeatConsumer {
   /// Heartbeats are watched from now on (every node counts as just heard).
   void watch_from(std::uint64_t now_us) { last_us_.fill(now_us); }
   /// The first node silent for more than timeout_us, or -1.
+  /// When node `i`'s last heartbeat (or boot-up) arrived, us of the board's clock.
+  std::uint64_t last_us(int i) const { return last_us_[static_cast<std::size_t>(i)]; }
   int lost(std::uint64_t now_us, std::uint32_t timeout_us) const {
     for (int i = 0; i < count_; ++i)
       if (now_us - last_us_[static_cast<std::size_t>(i)] > timeout_us) return i;
