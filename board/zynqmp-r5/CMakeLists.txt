@@ -97,3 +97,10 @@ ntrfc_r5_image(ntrfc-r5-cost-1p ${NTRFC_R5A_ORIGIN} src/cost_1p.cpp ${PROJECT_SO
 target_include_directories(ntrfc-r5-cost-1p PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
 add_test(NAME r5_1p_cost COMMAND ${qemu_run} --timeout 120 --icount 0 ${stub} $<TARGET_FILE:ntrfc-r5-cost-1p>)
 set_tests_properties(r5_1p_cost PROPERTIES TIMEOUT 150 PASS_REGULAR_EXPRESSION "ntrfc-r5 cost: done")
+
+# The 6-dof board's composition on the R5 (the Merlin on one bus, baked): the arm's self-test and a
+# bring-up with nobody on the bus; its footprint. The 6-dof corner on the plant core is to come.
+ntrfc_r5_image(ntrfc-r5-board-arm ${NTRFC_R5A_ORIGIN} src/board_arm.cpp)
+target_include_directories(ntrfc-r5-board-arm PRIVATE ${r5_config})
+add_test(NAME r5_arm_bringup COMMAND ${qemu_run} --timeout 60 ${stub} $<TARGET_FILE:ntrfc-r5-board-arm>)
+set_tests_properties(r5_arm_bringup PROPERTIES TIMEOUT 90 PASS_REGULAR_EXPRESSION "ntrfc-r5 arm: passed")

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "board_1p.hpp"
+#include "board_merlin_1bus.hpp"
 #include "ntrfc/config/baked_board_io.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/clock.hpp"
@@ -106,6 +107,8 @@ TEST(R5SelfTest, PassesOnTheBakedConfigAndFailsOnOneTheControllerRefuses) {
   config::BakedBoard<1> nan_gain = c;
   nan_gain.k_F[0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(r5::controller_self_test<board::Controller1P>(nan_gain));
+  // The arm's, from its start pose, on the Merlin's one-bus config.
+  EXPECT_TRUE(r5::controller_self_test<board::ControllerArm>(baked::board_merlin_1bus()));
 }
 
 /// The two R5 cores' compositions on one in-process bus, ticked as the images tick.

@@ -24,16 +24,11 @@
 
 namespace {
 
+using ntrfc::r5::check;
 using ntrfc::r5::Line;
 using Config = ntrfc::config::BakedBoard<1>;
 using OneBus = ntrfc::r5::OneBusBoard<ntrfc::board::Controller1P, Config>;
 using Phase = ntrfc::board::BoardPhase;
-
-int failures = 0;
-void check(bool ok, const char* what) {
-  Line().s(ok ? "ok   " : "FAIL ").s(what).out();
-  if (!ok) ++failures;
-}
 
 /// Waits until `flag` is set or `timeout_ns` passes on `clock`; the flag's value.
 std::uint32_t wait_for(const volatile std::uint32_t& flag, const ntrfc::hal::Clock& clock, std::uint64_t timeout_ns) {
@@ -159,6 +154,6 @@ int main() {
 #endif
   check(capture == 1 && mb.capture_lost == 0, "the plant core wrote the capture whole");
   check(can0.rx_overflows() == 0 && one_bus->dropped() == 0 && mb.plant_dropped == 0, "no frame lost on either core");
-  Line().s("ntrfc-r5 board: ").s(failures ? "FAILED" : "passed").out();
-  return failures;
+  Line().s("ntrfc-r5 board: ").s(ntrfc::r5::failures() ? "FAILED" : "passed").out();
+  return ntrfc::r5::failures();
 }

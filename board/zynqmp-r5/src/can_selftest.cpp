@@ -14,14 +14,9 @@ using ntrfc::hal::CanBusState;
 using ntrfc::hal::CanFilter;
 using ntrfc::hal::CanFrame;
 using ntrfc::hal::ZynqMpCan;
+using ntrfc::r5::check;
 using ntrfc::r5::Line;
 namespace z = ntrfc::hal::zynqmp_can;
-
-int failures = 0;
-void check(bool ok, const char* what) {
-  Line().s(ok ? "ok   " : "FAIL ").s(what).out();
-  if (!ok) ++failures;
-}
 
 CanFrame frame(std::uint32_t id, std::uint8_t len, std::uint8_t seed) {
   CanFrame f;
@@ -115,6 +110,6 @@ int main() {
   check(can0.state() == CanBusState::kErrorActive && can0.send_failures() == 0 && can1.rx_overflows() == 0,
         "still error active; no send refused, no receive overflow");
   Line().s("ntrfc-r5: ").u(can0.sent() + can1.sent()).s(" frames sent, ").u(can0.received() + can1.received()).s(" received; ")
-      .i(failures).s(" failed").out();
-  return failures;
+      .i(ntrfc::r5::failures()).s(" failed").out();
+  return ntrfc::r5::failures();
 }

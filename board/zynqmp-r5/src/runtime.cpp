@@ -134,6 +134,15 @@ Line& Line::f(double v, int decimals) {
   }
   return *this;
 }
+namespace {
+int failed_checks = 0;
+}  // namespace
+void check(bool ok, const char* what) {
+  Line().s(ok ? "ok   " : "FAIL ").s(what).out();
+  if (!ok) ++failed_checks;
+}
+int failures() { return failed_checks; }
+
 void Line::out() {
   buf_[n_] = '\r';
   buf_[n_ + 1] = '\0';

@@ -59,4 +59,9 @@ class Line {
   int n_ = 0;
 };
 
+/// An image's checks: a console line each ("ok   WHAT" or "FAIL WHAT"), the failed ones counted
+/// (the image's exit status).
+void check(bool ok, const char* what);
+int failures();
+
 }  // namespace ntrfc::r5

@@ -1,7 +1,8 @@
 // The board image's power-on self-test of its numerics, before the control loop starts: a copy of
 // the controller, configured with the baked parameters, and a copy of the supervisor with the
-// baked limits, run a few hundred steps of a free-motion command on the joints' mid-range and must
-// give finite commands that stay inside the limits, with the supervisor enabled throughout.
+// baked limits, run a few hundred steps of a free-motion command (from the joints' mid-range, or an
+// arm's start pose) and must give finite commands that stay inside the limits, with the
+// supervisor enabled throughout.
 //
 // Under QEMU it has a second use: the emulator translates code the first time it runs (0.5 to
 // 6.5 ms for the first ticks of the running phase, measured on rpu-cpu[0]), so without a
@@ -30,9 +31,10 @@ bool controller_self_test(const Config& c) {
   Sup sup(config::supervisor_limits<typename Sup::Limits, kCart, kJoints>(c));
   typename Controller::Inputs in;
   typename Controller::Outputs out;
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < kJoints; ++j) {  // the 1P: mid-range; an arm: its start pose, clear of singularities
     const auto& jc = c.joints[static_cast<std::size_t>(j)];
-    in.theta_A(j) = static_cast<S>(0.5 * (jc.min + jc.max));
+    if constexpr (kCart == 1) in.theta_A(j) = static_cast<S>(0.5 * (jc.min + jc.max));
+    else in.theta_A(j) = static_cast<S>(c.arm().start_q[static_cast<std::size_t>(j)]);
   }
   if (!ctl.reset(in.theta_A) || !sup.enable() || !sup.drives_enabled()) return false;
   typename Sup::Inputs si;

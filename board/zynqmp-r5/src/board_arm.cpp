@@ -1,0 +1,54 @@
+// ntrfc-r5-board-arm: the 6-dof board's composition on the R5, on the Merlin's one-bus config
+// (board/merlin-linux/config/merlin_1bus.toml, baked: six drives, the F/T sensor and the master
+// link on CAN0 at 333 Hz). No plant answers yet (the 6-dof corner on the plant core is the next
+// step of issue 17): the image runs the self-test of the arm's controller and supervisor on the
+// baked config, then the board's bring-up with nobody on the bus, which must stop on the missing
+// boot-ups within the response timeout. It gives the 6-dof board image's footprint.
+#include <cstdint>
+#include <new>
+
+#include "board_merlin_1bus.hpp"
+#include "ntrfc/hal/can/zynqmp_can.hpp"
+#include "ntrfc/r5/one_bus.hpp"
+#include "ntrfc/r5/runtime.hpp"
+#include "ntrfc/r5/self_test.hpp"
+
+namespace {
+
+using ntrfc::r5::check;
+using ntrfc::r5::Line;
+using Config = ntrfc::config::BakedBoard<6>;
+using OneBus = ntrfc::r5::OneBusBoard<ntrfc::board::ControllerArm, Config>;
+using Phase = ntrfc::board::BoardPhase;
+
+alignas(OneBus) unsigned char board_storage[sizeof(OneBus)];
+
+}  // namespace
+
+int main() {
+  Line().s("ntrfc-r5 arm: Cortex-R5F MPIDR ").x(ntrfc::r5::mpidr()).s(", the Merlin's six drives on CAN0").out();
+  ntrfc::r5::TtcClock clock(0);
+  clock.start();
+  ntrfc::hal::ZynqMpCan can0(ntrfc::hal::zynqmp_can::kCan0Base, &clock);
+  check(can0.start(4, 0x1C), "CAN0 leaves configuration mode (1 Mbit/s timing)");
+  const Config cfg = ntrfc::baked::board_merlin_1bus();
+  check(ntrfc::r5::controller_self_test<ntrfc::board::ControllerArm>(cfg), "self-test: the arm's controller and supervisor on the baked config");
+  OneBus* one_bus = new (board_storage) OneBus(can0, cfg, clock);  // placement: static storage, no heap
+  check(one_bus->attached(), "the six amplifiers, the sensor and the master link share CAN0");
+  OneBus::Board& b = one_bus->board();
+  // Nobody answers: the NMT reset goes out, no boot-up comes back.
+  const std::uint64_t period_ns = static_cast<std::uint64_t>(1e9 * cfg.period_s());
+  const int allowed = cfg.ticks(cfg.response_timeout_ms) + 3;
+  int ticks = 0;
+  for (std::uint64_t next = clock.now_ns(); ticks < 10 * allowed && b.phase() != Phase::kFault; ++ticks) {
+    next += period_ns;
+    for (int spin = 0; spin < 100000000 && clock.now_ns() < next; ++spin) {
+    }
+    b.tick(false);
+  }
+  Line().s("ntrfc-r5 arm: ").s(b.phase() == Phase::kFault ? b.fault_reason_text() : "no fault").s(" after ").u(static_cast<unsigned long long>(ticks)).s(" ticks").out();
+  check(b.phase() == Phase::kFault && ticks <= allowed, "no drive on the bus: a fault within the response timeout");
+  check(can0.sent() > 0 && can0.send_failures() == 0, "the board's frames went out");
+  Line().s("ntrfc-r5 arm: ").s(ntrfc::r5::failures() ? "FAILED" : "passed").out();
+  return ntrfc::r5::failures();
+}
