@@ -15,6 +15,7 @@
 #include "ntrfc/r5/one_bus.hpp"
 #include "ntrfc/r5/one_bus_plant.hpp"
 #include "ntrfc/r5/self_test.hpp"
+#include "ntrfc/sim/can_station_arm.hpp"
 #include "ntrfc/sim/station_1p.hpp"
 #include "plant_1p_paper.hpp"
 
@@ -156,6 +157,51 @@ TEST(R5Composition, ThePaper1PScenarioOnOneBusSteadyForceWithinOnePercentAndACle
   EXPECT_EQ(lab.board.dropped() + lab.plant.dropped(), 0u);
   // The station at 250 Hz: a command every 4 SYNCs.
   EXPECT_NEAR(static_cast<double>(lab.plant.station().commands_sent()), static_cast<double>(lab.plant.station().drive().syncs()) / 4, 2);
+}
+
+}  // namespace
+}  // namespace ntrfc
+
+namespace ntrfc {
+namespace {
+
+TEST(R5Composition, TheArmInTheCornerOnOneBusSteadyForcesWithinThreePercent) {
+  using Cfg = config::BakedBoard<6>;
+  using Bus = hal::VirtualCanBus<512, 2, 1>;
+  Bus bus;
+  Bus::Endpoint can0, can1;
+  hal::ManualClock clock;
+  const Cfg cfg = baked::board_merlin_1bus();
+  r5::OneBusBoard<board::ControllerArm, Cfg> board_side(can0, cfg, clock);
+  hal::SharedCanBus<8, 64, 1> shared(can1);
+  std::array<hal::SharedCanBus<8, 64, 1>::Client, 8> clients;
+  for (auto& c : clients) ASSERT_TRUE(shared.attach(c));
+  sim::KinematicArmStation<Cfg, 6>::Buses sb;
+  for (int j = 0; j < 6; ++j) sb.drive[static_cast<std::size_t>(j)] = &clients[static_cast<std::size_t>(j)];
+  sb.ft = &clients[6];
+  sb.master = &clients[7];
+  sim::StationArmPhysics phys;
+  sim::KinematicArmStation<Cfg, 6> station(cfg, phys, sb);
+  ASSERT_TRUE(bus.attach(can0) && bus.attach(can1));
+  auto& b = board_side.board();
+  const auto period_ns = static_cast<std::uint64_t>(std::llround(1e9 * cfg.period_s()));
+  const int ticks = static_cast<int>(8.0 / cfg.period_s());
+  for (int k = 0; k < ticks; ++k) {
+    clock.advance_ns(period_ns);
+    bus.set_time_ns(clock.now_ns());
+    b.tick();
+    station.poll();
+    ASSERT_NE(b.phase(), board::BoardPhase::kFault) << b.fault_reason_text() << " at " << k;
+  }
+  ASSERT_EQ(b.phase(), board::BoardPhase::kRunning);
+  EXPECT_TRUE(station.started());
+  EXPECT_GT(station.reflections(), 1000u);
+  const auto F = b.mean_F_M_all(300);
+  for (int i = 0; i < 3; ++i) {
+    const double want = phys.v_mps[static_cast<std::size_t>(i)] / cfg.k_F[static_cast<std::size_t>(i)];  // as the 1P: F_M = xdot_C / K_F
+    EXPECT_NEAR(F(i), want, 0.03 * std::fabs(want)) << "axis " << i << " wall force " << station.force_M0_N()(i);
+    RecordProperty("steady_F_M_" + std::to_string(i) + "_N", std::to_string(F(i)) + " against " + std::to_string(want));
+  }
 }
 
 }  // namespace
