@@ -77,10 +77,9 @@ void Station6::poll() {
     }
   }
   hal::CanFrame f;
+  double v[3];
   while (buses_.master->receive(f)) {
-    double v[3];
-    std::uint8_t seq;
-    if (f.identifier() == board_.master_base_id + 2 && hal::master_link::decode3(f, hal::master_link::kForceLsb, v, seq)) {
+    if (hal::master_link::reflection_of(f, board_.master_base_id, v)) {
       ++reflections_;
       reflection_N_ = Vec3<double>(v[0], v[1], v[2]);
       Cartesian<double, 6> F = Cartesian<double, 6>::Zero();
@@ -140,8 +139,7 @@ void Station6::on_sync() {
 void Station6::send_command() {
   namespace ml = hal::master_link;
   if (!buses_.master_net && board_.master_station_control && !control_silent_) {
-    const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
-    buses_.master->send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
+    ml::send_control(*buses_.master, board_.master_base_id, estop_, reset_pending_, control_seq_++);
     reset_pending_ = false;
   }
   if (master_silent_) return;
@@ -154,8 +152,7 @@ void Station6::send_command() {
     ++commands_;
     return;
   }
-  buses_.master->send(ml::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
-  buses_.master->send(ml::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
+  ml::send_command(*buses_.master, board_.master_base_id, lin, ang, board_.master_rate_lsb, seq_);
   ++seq_;
   ++commands_;
 }

@@ -9,6 +9,7 @@
 
 #include "board_merlin_1bus.hpp"
 #include "ntrfc/hal/can/zynqmp_can.hpp"
+#include "ntrfc/r5/deadline_loop.hpp"
 #include "ntrfc/r5/one_bus.hpp"
 #include "ntrfc/r5/runtime.hpp"
 #include "ntrfc/r5/self_test.hpp"
@@ -37,17 +38,11 @@ int main() {
   check(one_bus->attached(), "the six amplifiers, the sensor and the master link share CAN0");
   OneBus::Board& b = one_bus->board();
   // Nobody answers: the NMT reset goes out, no boot-up comes back.
-  const std::uint64_t period_ns = static_cast<std::uint64_t>(1e9 * cfg.period_s());
-  const int allowed = cfg.ticks(cfg.response_timeout_ms) + 3;
-  int ticks = 0;
-  for (std::uint64_t next = clock.now_ns(); ticks < 10 * allowed && b.phase() != Phase::kFault; ++ticks) {
-    next += period_ns;
-    for (int spin = 0; spin < 100000000 && clock.now_ns() < next; ++spin) {
-    }
-    b.tick(false);
-  }
-  Line().s("ntrfc-r5 arm: ").s(b.phase() == Phase::kFault ? b.fault_reason_text() : "no fault").s(" after ").u(static_cast<unsigned long long>(ticks)).s(" ticks").out();
-  check(b.phase() == Phase::kFault && ticks <= allowed, "no drive on the bus: a fault within the response timeout");
+  const std::uint64_t allowed = static_cast<std::uint64_t>(cfg.ticks(cfg.response_timeout_ms) + 3);
+  ntrfc::r5::DeadlineLoop loop(clock, static_cast<std::uint64_t>(1e9 * cfg.period_s()));
+  loop.run([&](bool overran) { b.tick(overran); }, [&] { return b.phase() == Phase::kFault; }, 10 * allowed);
+  Line().s("ntrfc-r5 arm: ").s(b.phase() == Phase::kFault ? b.fault_reason_text() : "no fault").s(" after ").u(loop.ticks()).s(" ticks").out();
+  check(b.phase() == Phase::kFault && loop.ticks() <= allowed, "no drive on the bus: a fault within the response timeout");
   check(can0.sent() > 0 && can0.send_failures() == 0, "the board's frames went out");
   Line().s("ntrfc-r5 arm: ").s(ntrfc::r5::failures() ? "FAILED" : "passed").out();
   return ntrfc::r5::failures();

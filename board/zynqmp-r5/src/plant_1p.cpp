@@ -51,7 +51,7 @@ class Capture {
   /// Moves what the ring holds into the file (a piece when full; all of it with `flush`).
   void drain(ntrfc::hal::FrameLog& log, bool flush) {
     ntrfc::hal::LoggedFrame l;
-    for (std::size_t k = 0; k < 16384 && log.pop(l); ++k) {  // FrameLog's capacity
+    for (std::size_t k = 0; k < ntrfc::hal::FrameLog::capacity() && log.pop(l); ++k) {
       pcap::record(l.frame, piece_ + n_ * pcap::kRecordBytes);
       ++frames_;
       if (++n_ == kPiece) write_piece();
@@ -121,7 +121,7 @@ int main() {
     if (silenced && quick_stop_ns == 0 && station.drive().state() == ntrfc::hal::cia402::State::kQuickStopActive)
       quick_stop_ns = clock.now_ns();
     ntrfc::r5::DeadlineLoop::pause(kPollPauseLoops);  // the board's core needs the emulator's lock for its registers too
-    if ((k & 255) == 0 || frame_log.size() > 8192) capture.drain(frame_log, false);
+    if ((k & 255) == 0 || frame_log.size() > ntrfc::hal::FrameLog::capacity() / 2) capture.drain(frame_log, false);
     const std::uint64_t now = clock.now_ns();
     if (now - last_poll > max_gap) max_gap = now - last_poll;
     if (now - last_poll > 1000000) ++gaps_over_1ms;

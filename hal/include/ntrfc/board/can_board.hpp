@@ -42,11 +42,14 @@ using config::BoardConfig;
 
 inline constexpr int kMaxBuses = 4;
 
+/// A filter mask that takes standard data frames of one identifier.
+inline constexpr std::uint32_t kStandardDataMask = 0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag;
+
 /// CAN filters for a device's socket (standard data frames only).
 struct DeviceFilters {
   std::array<hal::CanFilter, 32> f{};
   std::size_t n = 0;
-  void add(std::uint32_t id, std::uint32_t mask = 0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag) {
+  void add(std::uint32_t id, std::uint32_t mask = kStandardDataMask) {
     if (n < f.size()) f[n++] = {id, mask};
   }
 };
@@ -69,7 +72,7 @@ DeviceFilters amp_filters(const C& c, int bus) {
 template <class C>
 DeviceFilters ft_filters(const C& c) {
   DeviceFilters d;
-  d.add(static_cast<std::uint32_t>(c.ft_base_id) << 4, (0x7FFu | hal::CanFrame::kExtendedFlag | hal::CanFrame::kRtrFlag) & ~0xFu);
+  d.add(static_cast<std::uint32_t>(c.ft_base_id) << 4, kStandardDataMask & ~0xFu);  // the sensor's 16 identifiers
   return d;
 }
 template <class C>

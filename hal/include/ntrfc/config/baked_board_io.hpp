@@ -22,4 +22,11 @@ BakedBoard<N> bake(const BoardConfig& c);
 template <int N>
 std::string baked_header(const BakedBoard<N>& b, const std::string& source, const std::string& function);
 
+/// A double as C++ source that reads back as the same value (NaN and infinities included).
+std::string cpp_literal(double v);
+
+/// The start of a generated header, to `namespace ntrfc::baked {`: the comment naming the source
+/// and the bake check, `#pragma once`, then `includes` (lines of #include).
+std::string baked_header_opening(const std::string& source, const std::string& includes);
+
 }  // namespace ntrfc::config

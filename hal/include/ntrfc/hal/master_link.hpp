@@ -121,6 +121,23 @@ struct CommandAge {
 };
 
 /// The board side: a MasterDevice reading rate commands, sending force reflection.
+/// The station's side (the laboratories' stations; master_link_udp.hpp has it over UDP): one
+/// command, RATE_LIN and RATE_ANG with the same sequence number.
+inline void send_command(CanBus& bus, std::uint32_t base, const double lin[3], const double ang[3], double rate_lsb, std::uint8_t seq) {
+  bus.send(encode3(base, lin, rate_lsb, seq));
+  bus.send(encode3(base + 1, ang, rate_lsb, seq));
+}
+/// The station's CONTROL frame: its emergency-stop button and reset request.
+inline void send_control(CanBus& bus, std::uint32_t base, bool estop, bool reset, std::uint8_t seq) {
+  const std::uint8_t flags = static_cast<std::uint8_t>((estop ? kEstopBit : 0) | (reset ? kResetBit : 0));
+  bus.send(encode_control(base + 3, flags, seq));
+}
+/// True when `f` is a REFLECT_F frame of the link at `base` with a good checksum; then F_N holds it.
+inline bool reflection_of(const CanFrame& f, std::uint32_t base, double F_N[3]) {
+  std::uint8_t seq;
+  return f.identifier() == base + 2 && decode3(f, kForceLsb, F_N, seq);
+}
+
 template <class Scalar>
 class MasterLinkDevice final : public MasterDevice<Scalar, 6> {
  public:

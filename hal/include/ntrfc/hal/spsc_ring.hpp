@@ -37,6 +37,7 @@ class SpscRing {
   }
   /// Items dropped because the ring was full.
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
+  static constexpr std::size_t capacity() { return kCapacity; }
   std::size_t size() const { return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire); }
 
  private:

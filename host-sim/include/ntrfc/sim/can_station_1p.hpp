@@ -114,10 +114,9 @@ class CanStation1P {
       }
     }
     hal::CanFrame f;
+    double v[3];
     while (buses_.master.receive(f)) {
-      double v[3];
-      std::uint8_t seq;
-      if (f.identifier() == board_.master_base_id + 2 && hal::master_link::decode3(f, hal::master_link::kForceLsb, v, seq)) {
+      if (hal::master_link::reflection_of(f, board_.master_base_id, v)) {
         ++reflections_;
         last_reflection_N_ = v[board_.master_axis < 3 ? board_.master_axis : 0];
       }
@@ -180,9 +179,7 @@ class CanStation1P {
   void send_command() {
     const bool udp = eth_ && eth_->sends_commands();
     if (!udp && board_.master_station_control && !control_silent_) {
-      namespace ml = hal::master_link;
-      const std::uint8_t flags = static_cast<std::uint8_t>((estop_ ? ml::kEstopBit : 0) | (reset_pending_ ? ml::kResetBit : 0));
-      buses_.master.send(ml::encode_control(board_.master_base_id + 3, flags, control_seq_++));
+      hal::master_link::send_control(buses_.master, board_.master_base_id, estop_, reset_pending_, control_seq_++);
       reset_pending_ = false;
     }
     if (master_silent_) return;
@@ -196,8 +193,7 @@ class CanStation1P {
       ++seq_count_;
       return;
     }
-    buses_.master.send(hal::master_link::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
-    buses_.master.send(hal::master_link::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
+    hal::master_link::send_command(buses_.master, board_.master_base_id, lin, ang, board_.master_rate_lsb, seq_);
     ++seq_;
     ++seq_count_;
   }

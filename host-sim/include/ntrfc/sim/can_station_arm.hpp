@@ -70,11 +70,9 @@ class KinematicArmStation {
       on_sync();
     }
     hal::CanFrame f;
-    while (buses_.master->receive(f)) {
-      double v[3];
-      std::uint8_t seq;
-      if (f.identifier() == board_.master_base_id + 2 && hal::master_link::decode3(f, hal::master_link::kForceLsb, v, seq)) ++reflections_;
-    }
+    double v[3];
+    while (buses_.master->receive(f))
+      if (hal::master_link::reflection_of(f, board_.master_base_id, v)) ++reflections_;
   }
 
   Cia402DriveEmulator& drive_emulator(int j) { return *drives_[static_cast<std::size_t>(j)]; }
@@ -140,12 +138,11 @@ class KinematicArmStation {
 
   void send_command() {
     if (board_.master_station_control)  // station control: the CONTROL frame, no e-stop, no reset
-      buses_.master->send(hal::master_link::encode_control(board_.master_base_id + 3, 0, control_seq_++));
+      hal::master_link::send_control(*buses_.master, board_.master_base_id, false, false, control_seq_++);
     double lin[3] = {0, 0, 0}, ang[3] = {0, 0, 0};
     for (int i = 0; i < 3 && started_; ++i)
       lin[i] = hal::mock::rate_profile(phys_.v_mps[static_cast<std::size_t>(i)], phys_.start_s[static_cast<std::size_t>(i)], phys_.ramp_s, 0.0, t_s());
-    buses_.master->send(hal::master_link::encode3(board_.master_base_id, lin, board_.master_rate_lsb, seq_));
-    buses_.master->send(hal::master_link::encode3(board_.master_base_id + 1, ang, board_.master_rate_lsb, seq_));
+    hal::master_link::send_command(*buses_.master, board_.master_base_id, lin, ang, board_.master_rate_lsb, seq_);
     ++seq_;
     ++commands_;
   }
