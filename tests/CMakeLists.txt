@@ -110,8 +110,8 @@ if(TARGET ntrfc-bake)  # the committed headers are what their files bake to
            --check board/zynqmp-r5/config/board_1p.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME bake_r5_plant_1p COMMAND ntrfc-bake plant1p host-sim/scenarios/1p_paper.toml --function plant_1p_paper
            --check board/zynqmp-r5/config/plant_1p_paper.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  add_test(NAME bake_r5_board_merlin_1bus COMMAND ntrfc-bake board board/merlin-linux/config/merlin_1bus.toml --joints 6
-           --function board_merlin_1bus --check board/zynqmp-r5/config/board_merlin_1bus.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME bake_r5_board_arm COMMAND ntrfc-bake board board/zynqmp-r5/config/board_arm.toml --joints 6
+           --function board_arm --check board/zynqmp-r5/config/board_arm.hpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
 # Tests that run the build machine's programs (the command lines, tshark, the qemu VM kit) and

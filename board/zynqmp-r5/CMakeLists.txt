@@ -2,6 +2,10 @@
 #   ntrfc-r5-can-selftest   the ZynqMP CAN driver on both controllers of the SoC, on one QEMU bus
 #   ntrfc-r5-board-1p       the 1P board on rpu-cpu[0] through CAN0 (config/board_1p.hpp, baked)
 #   ntrfc-r5-plant-1p       its plant, drive, sensor and station on rpu-cpu[1] through CAN1
+#   ntrfc-r5-board-arm      the Merlin's 6-dof board on rpu-cpu[0] through CAN0 (config/board_arm.hpp)
+#   ntrfc-r5-plant-arm      its kinematic arm laboratory (six drives, sensor, station, a corner) on
+#                           rpu-cpu[1] through CAN1
+#   ntrfc-r5-arm-bringup    the 6-dof board with nobody on the bus (the bring-up's timeout)
 # Each image links the runtime (start-up, UART0, TTC0, semihosting exit, fault handlers, heap
 # traps) and the linker script, and runs under qemu-system-aarch64 -M xlnx-zcu102 (qemu-run)
 # started by the AArch64 PSCI stub, which this build makes with Debian's aarch64-linux-gnu-gcc.
@@ -73,7 +77,7 @@ target_include_directories(ntrfc-r5-plant-1p PRIVATE ${r5_config} ${PROJECT_SOUR
 set(r5_1p_capture ${CMAKE_CURRENT_BINARY_DIR}/r5_1p.pcap)
 add_test(NAME r5_1p_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${r5_1p_capture})
 add_test(NAME r5_1p_paper COMMAND ${qemu_run} --timeout 120 ${stub_two} $<TARGET_FILE:ntrfc-r5-board-1p> $<TARGET_FILE:ntrfc-r5-plant-1p>)
-add_test(NAME r5_1p_capture COMMAND ${PROJECT_SOURCE_DIR}/tests/board/tshark_r5_1p.sh ${r5_1p_capture})
+add_test(NAME r5_1p_capture COMMAND ${PROJECT_SOURCE_DIR}/tests/board/tshark_r5.sh ${r5_1p_capture} 1 6000 4 18)
 set_tests_properties(r5_1p_clean PROPERTIES FIXTURES_SETUP r5_1p_clean)
 set_tests_properties(r5_1p_paper PROPERTIES TIMEOUT 150 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "ntrfc-r5 board: passed"
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} FIXTURES_REQUIRED r5_1p_clean FIXTURES_SETUP r5_1p_run)
@@ -93,14 +97,49 @@ set_tests_properties(r5_1p_heartbeat_loss PROPERTIES TIMEOUT 90 RUN_SERIAL ON PA
 
 # The board's tick in instructions (qemu -icount shift=0: one instruction a nanosecond), on one core
 # with the plant's composition answering after each tick, untimed.
-ntrfc_r5_image(ntrfc-r5-cost-1p ${NTRFC_R5A_ORIGIN} src/cost_1p.cpp ${PROJECT_SOURCE_DIR}/host-sim/src/plant_1p.cpp)
+ntrfc_r5_image(ntrfc-r5-cost-1p ${NTRFC_R5A_ORIGIN} src/cost.cpp ${PROJECT_SOURCE_DIR}/host-sim/src/plant_1p.cpp)
 target_include_directories(ntrfc-r5-cost-1p PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
 add_test(NAME r5_1p_cost COMMAND ${qemu_run} --timeout 120 --icount 0 ${stub} $<TARGET_FILE:ntrfc-r5-cost-1p>)
 set_tests_properties(r5_1p_cost PROPERTIES TIMEOUT 150 PASS_REGULAR_EXPRESSION "ntrfc-r5 cost: done")
+ntrfc_r5_image(ntrfc-r5-cost-arm ${NTRFC_R5A_ORIGIN} src/cost.cpp)
+target_include_directories(ntrfc-r5-cost-arm PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
+target_compile_definitions(ntrfc-r5-cost-arm PRIVATE NTRFC_R5_COST_ARM=1)
+add_test(NAME r5_arm_cost COMMAND ${qemu_run} --timeout 120 --icount 0 ${stub} $<TARGET_FILE:ntrfc-r5-cost-arm>)
+set_tests_properties(r5_arm_cost PROPERTIES TIMEOUT 150 PASS_REGULAR_EXPRESSION "ntrfc-r5 cost: done")
 
-# The 6-dof board's composition on the R5 (the Merlin on one bus, baked): the arm's self-test and a
-# bring-up with nobody on the bus; its footprint. The 6-dof corner on the plant core is to come.
-ntrfc_r5_image(ntrfc-r5-board-arm ${NTRFC_R5A_ORIGIN} src/board_arm.cpp)
-target_include_directories(ntrfc-r5-board-arm PRIVATE ${r5_config})
-add_test(NAME r5_arm_bringup COMMAND ${qemu_run} --timeout 60 ${stub} $<TARGET_FILE:ntrfc-r5-board-arm>)
+# The 6-dof board's composition on the R5 (board_arm.toml, baked) with nobody on the bus: the arm's
+# self-test and a bring-up that must stop on the missing boot-ups.
+ntrfc_r5_image(ntrfc-r5-arm-bringup ${NTRFC_R5A_ORIGIN} src/arm_bringup.cpp)
+target_include_directories(ntrfc-r5-arm-bringup PRIVATE ${r5_config})
+add_test(NAME r5_arm_bringup COMMAND ${qemu_run} --timeout 60 ${stub} $<TARGET_FILE:ntrfc-r5-arm-bringup>)
 set_tests_properties(r5_arm_bringup PROPERTIES TIMEOUT 90 PASS_REGULAR_EXPRESSION "ntrfc-r5 arm: passed")
+
+# The 6-dof corner end to end: the Merlin's board on rpu-cpu[0] (six drives, the sensor and the
+# master link on CAN0 at 333 Hz), the kinematic arm laboratory on rpu-cpu[1] (CAN1); the capture
+# decoded by tshark after. And the injected fault: J3's drive stops its heartbeats at 5 s, in the
+# corner.
+set(r5_arm_capture ${CMAKE_CURRENT_BINARY_DIR}/r5_arm.pcap)
+foreach(variant IN ITEMS corner hb-loss)
+  if(variant STREQUAL corner)
+    set(sfx "")
+  else()
+    set(sfx -hb-loss)
+  endif()
+  ntrfc_r5_image(ntrfc-r5-board-arm${sfx} ${NTRFC_R5A_ORIGIN} src/board_arm.cpp)
+  ntrfc_r5_image(ntrfc-r5-plant-arm${sfx} ${NTRFC_R5B_ORIGIN} src/plant_arm.cpp)
+  target_include_directories(ntrfc-r5-board-arm${sfx} PRIVATE ${r5_config})
+  target_include_directories(ntrfc-r5-plant-arm${sfx} PRIVATE ${r5_config} ${PROJECT_SOURCE_DIR}/host-sim/include)
+endforeach()
+target_compile_definitions(ntrfc-r5-board-arm-hb-loss PRIVATE NTRFC_R5_EXPECT_HEARTBEAT_LOSS=1 NTRFC_R5_HEARTBEAT_LOSS_JOINT=2)
+target_compile_definitions(ntrfc-r5-plant-arm-hb-loss PRIVATE NTRFC_R5_HEARTBEAT_LOSS_S=5.0 NTRFC_R5_HEARTBEAT_LOSS_JOINT=2
+                           NTRFC_R5_CAPTURE="r5_arm_hb_loss.pcap")
+add_test(NAME r5_arm_clean COMMAND ${CMAKE_COMMAND} -E rm -f ${r5_arm_capture})
+add_test(NAME r5_arm_corner COMMAND ${qemu_run} --timeout 120 ${stub_two} $<TARGET_FILE:ntrfc-r5-board-arm> $<TARGET_FILE:ntrfc-r5-plant-arm>)
+add_test(NAME r5_arm_capture COMMAND ${PROJECT_SOURCE_DIR}/tests/board/tshark_r5.sh ${r5_arm_capture} 6 2600 1 109)
+set_tests_properties(r5_arm_clean PROPERTIES FIXTURES_SETUP r5_arm_clean)
+set_tests_properties(r5_arm_corner PROPERTIES TIMEOUT 150 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "ntrfc-r5 arm: passed"
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} FIXTURES_REQUIRED r5_arm_clean FIXTURES_SETUP r5_arm_run)
+set_tests_properties(r5_arm_capture PROPERTIES FIXTURES_REQUIRED r5_arm_run)
+add_test(NAME r5_arm_heartbeat_loss COMMAND ${qemu_run} --timeout 60 ${stub_two} $<TARGET_FILE:ntrfc-r5-board-arm-hb-loss> $<TARGET_FILE:ntrfc-r5-plant-arm-hb-loss>)
+set_tests_properties(r5_arm_heartbeat_loss PROPERTIES TIMEOUT 90 RUN_SERIAL ON PASS_REGULAR_EXPRESSION "ntrfc-r5 arm: passed"
+                     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

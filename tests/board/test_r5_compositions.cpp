@@ -5,10 +5,11 @@
 #include <cmath>
 #include <cstring>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "board_1p.hpp"
-#include "board_merlin_1bus.hpp"
+#include "board_arm.hpp"
 #include "ntrfc/config/baked_board_io.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/clock.hpp"
@@ -63,6 +64,24 @@ TEST(BakedBoard, TheCommittedHeaderReadsBackAsItsConfigFieldByField) {
   EXPECT_TRUE(std::isnan(have.ft_matrix[0]));  // read from the sensor at bring-up
 }
 
+TEST(BakedBoard, TheR5ArmConfigIsTheLinuxOneBusConfigButForItsDurationAndStaleTicks) {
+  // board_arm.toml is a copy of merlin_1bus.toml with two numbers changed (the file says which and
+  // why): a change to the Linux board's file that the copy did not follow fails here.
+  config::BakedBoard<6> have = config::bake<6>(load(std::string(NTRFC_SOURCE_DIR) + "/board/zynqmp-r5/config/board_arm.toml"));
+  const config::BakedBoard<6> want = config::bake<6>(load(std::string(NTRFC_SOURCE_DIR) + "/board/merlin-linux/config/merlin_1bus.toml"));
+  EXPECT_EQ(have.duration_s, 8.0);
+  EXPECT_EQ(have.ft_stale_ticks, 9);
+  EXPECT_EQ(want.ft_stale_ticks, 2);
+  have.duration_s = want.duration_s;
+  have.ft_stale_ticks = want.ft_stale_ticks;
+  NTRFC_BAKED_BOARD_FIELDS(NTRFC_EXPECT_SAME, NTRFC_EXPECT_SAME_ARRAY)
+  for (std::size_t j = 0; j < 6; ++j) {
+    const config::BakedJoint& h = have.joints[j];
+    const config::BakedJoint& w = want.joints[j];
+    NTRFC_BAKED_JOINT_FIELDS(NTRFC_EXPECT_SAME_J, NTRFC_EXPECT_SAME_JA)
+  }
+}
+
 TEST(BakedBoard, TheMappingGivesTheSameDevicesFromTheFileAndFromTheBakedConfig) {
   const config::BoardConfig file = load(kR5Config1P);
   const config::BakedBoard<1> baked = baked::board_1p();
@@ -109,7 +128,7 @@ TEST(R5SelfTest, PassesOnTheBakedConfigAndFailsOnOneTheControllerRefuses) {
   nan_gain.k_F[0] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(r5::controller_self_test<board::Controller1P>(nan_gain));
   // The arm's, from its start pose, on the Merlin's one-bus config.
-  EXPECT_TRUE(r5::controller_self_test<board::ControllerArm>(baked::board_merlin_1bus()));
+  EXPECT_TRUE(r5::controller_self_test<board::ControllerArm>(baked::board_arm()));
 }
 
 /// The two R5 cores' compositions on one in-process bus, ticked as the images tick.
@@ -171,17 +190,12 @@ TEST(R5Composition, TheArmInTheCornerOnOneBusSteadyForcesWithinThreePercent) {
   Bus bus;
   Bus::Endpoint can0, can1;
   hal::ManualClock clock;
-  const Cfg cfg = baked::board_merlin_1bus();
+  const Cfg cfg = baked::board_arm();
   r5::OneBusBoard<board::ControllerArm, Cfg> board_side(can0, cfg, clock);
-  hal::SharedCanBus<8, 64, 1> shared(can1);
-  std::array<hal::SharedCanBus<8, 64, 1>::Client, 8> clients;
-  for (auto& c : clients) ASSERT_TRUE(shared.attach(c));
-  sim::KinematicArmStation<Cfg, 6>::Buses sb;
-  for (int j = 0; j < 6; ++j) sb.drive[static_cast<std::size_t>(j)] = &clients[static_cast<std::size_t>(j)];
-  sb.ft = &clients[6];
-  sb.master = &clients[7];
-  sim::StationArmPhysics phys;
-  sim::KinematicArmStation<Cfg, 6> station(cfg, phys, sb);
+  const sim::StationArmPhysics phys;
+  r5::OneBusStationArm<Cfg, 6> plant_side(can1, cfg, phys);  // the plant core's composition
+  ASSERT_TRUE(board_side.attached() && plant_side.attached());
+  auto& station = plant_side.station();
   ASSERT_TRUE(bus.attach(can0) && bus.attach(can1));
   auto& b = board_side.board();
   const auto period_ns = static_cast<std::uint64_t>(std::llround(1e9 * cfg.period_s()));
@@ -197,6 +211,18 @@ TEST(R5Composition, TheArmInTheCornerOnOneBusSteadyForcesWithinThreePercent) {
   EXPECT_TRUE(station.started());
   EXPECT_GT(station.reflections(), 1000u);
   const auto F = b.mean_F_M_all(300);
+  // The walls' force, from {M0} into the tool frame the arm holds now, is what the board measures
+  // through the sensor (the ATI emulator's counts, the calibration, the sensor-to-tool transform),
+  // within 1% of its norm: the FMA's 0.5 N deadband in {S} and the 0.9 s mean are the difference.
+  // In {M0} it is not: the tool turns in contact (1.6 degrees here), and 1% of 145 N is less than
+  // what that turn moves between the axes.
+  const Vec3<double> F_wall_M = station.T_B_M().R.transpose() * (station.T_B_M0().R * station.force_M0_N());
+  const double turned_deg = Eigen::AngleAxisd(station.T_B_M0().R.transpose() * station.T_B_M().R).angle() * 180.0 / M_PI;
+  RecordProperty("tool_turned_since_start_deg", std::to_string(turned_deg));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(F(i), F_wall_M(i), 0.01 * F_wall_M.norm()) << "axis " << i;
+    RecordProperty("wall_force_in_M_" + std::to_string(i) + "_N", std::to_string(F_wall_M(i)));
+  }
   for (int i = 0; i < 3; ++i) {
     const double want = phys.v_mps[static_cast<std::size_t>(i)] / cfg.k_F[static_cast<std::size_t>(i)];  // as the 1P: F_M = xdot_C / K_F
     EXPECT_NEAR(F(i), want, 0.03 * std::fabs(want)) << "axis " << i << " wall force " << station.force_M0_N()(i);

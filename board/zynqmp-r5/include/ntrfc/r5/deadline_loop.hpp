@@ -53,6 +53,7 @@ class DeadlineLoop {
     for (int i = 0; i < loops; ++i) __asm volatile("nop");
   }
 
+  std::uint64_t period_ns() const { return period_ns_; }
   std::uint64_t ticks() const { return ticks_; }
   std::uint64_t overruns() const { return overruns_; }
   /// Periods no tick started in (covered by overrunning ticks).

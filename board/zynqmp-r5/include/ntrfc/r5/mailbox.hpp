@@ -25,6 +25,9 @@ struct Mailbox {
   std::uint32_t heartbeat_lost;              ///< the fault variant: the drive's heartbeats were stopped
   std::int32_t quick_stop_after_expiry_us;   ///< ... the drive took the quick stop this long after the
                                              ///< heartbeat timeout expired (-1: never)
+  std::int32_t wall_force_uN[3];             ///< the arm's corner: the walls' force on the tool in
+                                             ///< the tool frame {M} at the board's stop, micronewtons
+  std::int32_t commanded_um_s[3];            ///< ... and the operator's commanded rate along it, um/s
 };
 
 inline constexpr std::uintptr_t kMailboxAddress = 0x00F00000u;

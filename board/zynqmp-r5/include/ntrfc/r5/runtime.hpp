@@ -54,7 +54,7 @@ class Line {
 
  private:
   void put(char c);
-  static constexpr int kSize = 160;
+  static constexpr int kSize = 240;
   char buf_[kSize + 2];
   int n_ = 0;
 };

@@ -1,6 +1,7 @@
-// ntrfc-r5-cost-1p: what the 1P board's tick costs on the R5, counted under qemu -icount (one
-// instruction a nanosecond of the TTC clock at shift 0), on one core: the board's composition (the
-// one ntrfc-r5-board-1p runs) ticked back to back against the plant core's composition, which
+// ntrfc-r5-cost-1p and ntrfc-r5-cost-arm (NTRFC_R5_COST_ARM): what the 1P board's tick and the
+// Merlin's 6-dof board's tick cost on the R5, counted under qemu -icount (one instruction a
+// nanosecond of the TTC clock at shift 0), on one core: the board's composition (the one
+// ntrfc-r5-board-1p or ntrfc-r5-board-arm runs) ticked back to back against the plant core's, which
 // answers after each tick, untimed, on the in-process bus; then the ZynqMP CAN driver's own cost
 // a frame sent and a frame received, CAN0 to CAN1 (QEMU under -icount is slow on a loop that
 // polls a controller, so the tick runs on the in-process bus and the driver is counted apart).
@@ -9,21 +10,38 @@
 #include <cstdint>
 #include <new>
 
-#include "board_1p.hpp"
 #include "ntrfc/hal/can/virtual_bus.hpp"
 #include "ntrfc/hal/can/zynqmp_can.hpp"
 #include "ntrfc/r5/one_bus.hpp"
 #include "ntrfc/r5/one_bus_plant.hpp"
 #include "ntrfc/r5/runtime.hpp"
 #include "ntrfc/r5/self_test.hpp"
+#if NTRFC_R5_COST_ARM
+#include "board_arm.hpp"
+#else
+#include "board_1p.hpp"
 #include "plant_1p_paper.hpp"
+#endif
 
 namespace {
 
 using ntrfc::r5::Line;
+#if NTRFC_R5_COST_ARM
+using Controller = ntrfc::board::ControllerArm;
+using Config = ntrfc::config::BakedBoard<6>;
+using Plant = ntrfc::r5::OneBusStationArm<Config, 6>;
+Config baked_config() { return ntrfc::baked::board_arm(); }
+Plant* make_plant(void* at, ntrfc::hal::CanBus& bus, const Config& cfg) { return new (at) Plant(bus, cfg, ntrfc::sim::StationArmPhysics{}); }
+constexpr double kRunS = 0.3;  // 100 ticks at 333 Hz (QEMU's -icount runs this composition at some 10 ticks a second)
+#else
+using Controller = ntrfc::board::Controller1P;
 using Config = ntrfc::config::BakedBoard<1>;
-using OneBus = ntrfc::r5::OneBusBoard<ntrfc::board::Controller1P, Config>;
 using Plant = ntrfc::r5::OneBusStation1P<Config>;
+Config baked_config() { return ntrfc::baked::board_1p(); }
+Plant* make_plant(void* at, ntrfc::hal::CanBus& bus, const Config& cfg) { return new (at) Plant(bus, cfg, ntrfc::baked::plant_1p_paper()); }
+constexpr double kRunS = 0.2;  // 200 ticks at 1 kHz (some 250 ticks a second under -icount)
+#endif
+using OneBus = ntrfc::r5::OneBusBoard<Controller, Config>;
 using Phase = ntrfc::board::BoardPhase;
 
 struct Cost {
@@ -50,15 +68,15 @@ int main() {
   clock.start();
   ntrfc::hal::ZynqMpCan can0(ntrfc::hal::zynqmp_can::kCan0Base, &clock), can1(ntrfc::hal::zynqmp_can::kCan1Base, &clock);
   if (!can0.start(4, 0x1C) || !can1.start(4, 0x1C)) return 1;
-  Config cfg = ntrfc::baked::board_1p();
-  cfg.duration_s = 0.2;  // a short run (QEMU's -icount runs this loop at some 20 ticks a second)
+  Config cfg = baked_config();
+  cfg.duration_s = kRunS;  // a short run
   const std::uint64_t selftest_start = clock.now_ns();
-  if (!ntrfc::r5::controller_self_test<ntrfc::board::Controller1P>(cfg)) return 2;
+  if (!ntrfc::r5::controller_self_test<Controller>(cfg)) return 2;
   const std::uint64_t selftest = clock.now_ns() - selftest_start;
   bus.attach(board_end);
   bus.attach(plant_end);
   OneBus* one_bus = new (board_storage) OneBus(board_end, cfg, clock);
-  Plant* plant = new (plant_storage) Plant(plant_end, cfg, ntrfc::baked::plant_1p_paper());
+  Plant* plant = make_plant(plant_storage, plant_end, cfg);  // placement: static storage, no heap
   OneBus::Board& b = one_bus->board();
   Cost bring_up, running, stopping;
   for (int k = 0; k < 5000 && !b.done(); ++k) {
@@ -93,7 +111,8 @@ int main() {
   stopping.print("stopping");
   sent.print("the driver, a frame sent:");
   received.print("the driver, a frame received:");
-  const bool ok = b.phase() == Phase::kStopped && running.n > 150 && sent.n == 50;
+  const std::uint64_t run_ticks = ntrfc::board::runtime_options(cfg).run_ticks;
+  const bool ok = b.phase() == Phase::kStopped && running.n + 1 == run_ticks && sent.n == 50;
   Line().s("ntrfc-r5 cost: ").s(ok ? "done" : "FAILED: the board did not run and stop").out();
   return ok ? 0 : 1;
 }
