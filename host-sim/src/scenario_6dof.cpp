@@ -116,6 +116,9 @@ config::Schema<Scenario6> make_schema() {
   s.number("fma", "boost_rate_deg_per_s", &S::fma_boost_rate_rad_per_s, "deg/s", pos, "shaped: v_0 on the moment axes", kDeg);
   s.number("fma", "tau_d_s", &S::fma_tau_d_s, "s", Range::closed(0, 10), "shaped: force-rate damping time constant");
   s.number("fma", "damping_cap", &S::fma_damping_cap, "", Range::closed(0, 1000), "shaped: gamma, |damping rate| <= gamma |measured speed|");
+  s.number("fma", "damping_floor_in_per_s", &S::fma_damping_floor_m_per_s, "in/s", Range::closed(0, 10), "shaped: the damping's cap on a standing arm, force axes", kMetrePerInch);
+  s.number("fma", "damping_floor_deg_per_s", &S::fma_damping_floor_rad_per_s, "deg/s", Range::closed(0, 100), "shaped: the damping's cap on a standing arm, moment axes", kDeg);
+  s.number("fma", "rate_window_s", &S::fma_rate_window_s, "s", Range::closed(0, 0.064), "shaped: the force rate's difference window (0: one tick)");
   s.choice("operator", "master", &S::master, {"scripted", "phantom"}, "the script as written, or a PHANToM-like master held by a hand");
   s.array("operator", "linear_in_per_s", &S::linear_m_per_s, "in/s", any, "commanded rate per axis of {M}", kMetrePerInch);
   s.array("operator", "linear_start_s", &S::linear_start_s, "s", nonneg, "when each ramp starts");

@@ -112,6 +112,80 @@ TYPED_TEST(FmaLawT, ContinuousAndTheDampingWithinItsCap) {
   }
 }
 
+// The floor d_0 and the window n (the 6-dof corner's damping): on a standing arm (xdot_A = 0) the
+// damping acts on a force ramp, as mu K_F tau_d times the rate over the last n ticks, clamped at
+// d_0; free motion and steady contact stay exact once the window has seen them.
+template <class S>
+NtrfcLawParams<S, 3> floored() {
+  auto p = shaped<S>();
+  p.damping_cap = S(0);  // nothing from the measured speed: the floor alone
+  p.damping_floor << S(0.01), S(0.001), S(0);
+  p.tau_d_s = S(0.5);
+  p.rate_window_ticks = 20;
+  return p;
+}
+
+TYPED_TEST(FmaLawT, TheFloorDampsAStandingArmOverTheWindow) {
+  using S = TypeParam;
+  using V = Cartesian<S, 3>;
+  const auto p = floored<S>();
+  NtrfcLaw<S, 3> law, undamped;
+  ASSERT_TRUE(law.configure(p, S(0.001)));
+  auto q = p;
+  q.damping_floor.setZero();
+  ASSERT_TRUE(undamped.configure(q, S(0.001)));
+  EXPECT_FALSE(law.uses_measured_twist());  // the floor needs no twist
+  const V xdot_C(S(0.05), S(0.05), S(0.05));
+  const double ramp_N_per_tick = 0.0002;  // 0.2 N/s: the floor binds on axis 1, not on axis 0
+  int clamped_ticks = 0, free_ticks = 0;  // the floor binding, and not
+  for (int k = 0; k < 60; ++k) {
+    const V F = V::Constant(S(-1.0 - ramp_N_per_tick * k));  // pushing back harder each tick
+    const auto r = law.step(xdot_C, F, V::Zero());
+    const auto r0 = undamped.step(xdot_C, F, V::Zero());
+    const int seen = k < p.rate_window_ticks ? k : p.rate_window_ticks;  // ticks of history the window has
+    for (int i = 0; i < 3; ++i) {
+      const double damping = d(r0.xdot_M(i)) - d(r.xdot_M(i));
+      const double fma = std::fabs(d(p.K_F(i)) * d(F(i)));
+      const double mu = 1 + d(p.boost) * fma / (fma + d(p.boost_rate(i)));
+      // mu K_F tau_d (F[k] - F[k-n]) / (n T), the rate over what the window has seen
+      const double want = mu * d(p.K_F(i)) * d(p.tau_d_s) * (-ramp_N_per_tick * seen) / (p.rate_window_ticks * 0.001);
+      const double cap = d(p.damping_floor(i));
+      const double clamped = want > cap ? cap : (want < -cap ? -cap : want);
+      if (cap > 0 && seen > 0) ++(std::fabs(want) > cap ? clamped_ticks : free_ticks);
+      // Q11.20 holds K_F (F[k] - F[k-n]) here in some 100 LSBs of 2^-20: a few per cent.
+      const double tol = std::is_same_v<S, Q20> ? 0.08 * std::fabs(clamped) + 2e-5 : 1e-6;
+      EXPECT_NEAR(damping, clamped, tol) << k << " " << i;
+    }
+  }
+  EXPECT_GT(clamped_ticks, 0);  // both cases were exercised
+  EXPECT_GT(free_ticks, 0);
+}
+
+TYPED_TEST(FmaLawT, WithTheFloorFreeMotionAndSteadyContactStayExact) {
+  using S = TypeParam;
+  using V = Cartesian<S, 3>;
+  const auto p = floored<S>();
+  NtrfcLaw<S, 3> law;
+  ASSERT_TRUE(law.configure(p, S(0.001)));
+  const V xdot_C(S(0.1), S(-0.05), S(0.02));
+  V F;
+  for (int i = 0; i < 3; ++i) F(i) = S(d(p.rate_scale(i)) * d(xdot_C(i)) / d(p.K_F(i)));
+  // A contact, then its release: once the window holds only zero force, free motion is exact.
+  for (int k = 0; k < 30; ++k) law.step(xdot_C, F, V::Zero());
+  for (int k = 0; k < 3 * p.rate_window_ticks; ++k) {
+    const auto r = law.step(xdot_C, V::Zero(), V::Zero());
+    if (k < p.rate_window_ticks) continue;  // the release is still in the window (F_M n ticks ago)
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(d(r.xdot_M(i)), d(p.rate_scale(i) * xdot_C(i))) << k << " " << i;
+  }
+  // Steady contact: once the window holds only the steady force, xdot_M = 0.
+  for (int k = 0; k < 3 * p.rate_window_ticks; ++k) {
+    const auto r = law.step(xdot_C, F, V::Zero());
+    if (k < p.rate_window_ticks) continue;
+    const double tol = std::is_same_v<S, double> ? 1e-15 : std::is_same_v<S, float> ? 1e-7 : 4e-6;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(d(r.xdot_M(i)), 0.0, tol) << k << " " << i;
+  }
+}
+
 TYPED_TEST(FmaLawT, ThePaperLawIsTheFreeFunction) {
   using S = TypeParam;
   using V = Cartesian<S, 3>;
@@ -140,6 +214,10 @@ TEST(FmaLaw, ParametersOutOfRangeAreRefused) {
       {"negative cap", [](P& p) { p.damping_cap = -1; }},
       {"infinite cap", [](P& p) { p.damping_cap = INFINITY; }},
       {"unknown law", [](P& p) { p.law = static_cast<FmaLaw>(7); }},
+      {"negative floor", [](P& p) { p.damping_floor(1) = -0.01; }},
+      {"NaN floor", [](P& p) { p.damping_floor(0) = std::nan(""); }},
+      {"zero window", [](P& p) { p.rate_window_ticks = 0; }},
+      {"window beyond the history", [](P& p) { p.rate_window_ticks = P::kMaxRateWindow + 1; }},
   };
   for (const auto& c : cases) {
     P p = shaped<double>();

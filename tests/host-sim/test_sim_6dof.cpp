@@ -130,9 +130,12 @@ TEST(Sim6Paper, ZOnlySteadyForce) {
 }
 
 // The shaped FMA law (issue 15, docs/contact-transients.md) on the arm: the steady forces stay
-// v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.6 N under the paper law -> the
+// v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N under the paper law -> the
 // shaped one), and the corner's transient does not chatter (the tick-to-tick joint-rate change
-// stays within 3x the paper law's; with the 1P's force-rate damping it was 20x).
+// stays within 3x the paper law's; with the 1P's force-rate damping it was 20x). With the 6-dof
+// defaults' force-rate damping on a standing arm (floor 0.5 in/s, a 20 ms window, tau_d 0.6 s) the
+// corner's peak force is within 10% of the steady one (2%; the paper law's 23%, the shaped law
+// without the floor 10.5%) and Z's stick-slip F_pp less than half the paper law's (7.2 N vs 33.7 N).
 TEST(Sim6Paper, ShapedLawOnTheArm) {
 #ifdef NTRFC_SANITIZE
   GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";
@@ -145,7 +148,10 @@ TEST(Sim6Paper, ShapedLawOnTheArm) {
   const Summary6 c = run_6dof(load("6dof_corner.toml", {"fma.law=shaped"}));
   expect_steady_forces(c, 3.0, "corner, shaped");
   EXPECT_LT(c.max_rate_step_rad_s, 3 * c_paper.max_rate_step_rad_s);
-  EXPECT_LT(c.F_pp_N[2], c_paper.F_pp_N[2]);  // Z's stick-slip: smaller, not gone (README)
+  EXPECT_LT(c.F_pp_N[2], 0.5 * c_paper.F_pp_N[2]);  // Z's stick-slip: smaller, not gone (README)
+  const double steady_norm = std::hypot(c.F_theory_N[0], c.F_theory_N[1], c.F_theory_N[2]);
+  EXPECT_LT(c.max_force_N, 1.10 * steady_norm);
+  EXPECT_GT(c_paper.max_force_N, 1.10 * steady_norm);  // the paper law's overshoot, for contrast
 }
 
 // The same corner with the float instantiation of the core, and with the firmware's PD closing

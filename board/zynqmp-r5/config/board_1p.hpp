@@ -31,6 +31,9 @@ inline ntrfc::config::BakedBoard<1> board_1p() {
   c.fma_boost_rate_angular = 0.050000000000000003;
   c.fma_tau_d_s = 0.01;
   c.fma_damping_cap = 10;
+  c.fma_damping_floor_linear = 0;
+  c.fma_damping_floor_angular = 0;
+  c.fma_rate_window_ticks = 1;
   c.payload_mass_kg = 0;
   c.kP = {500, 0, 0, 0, 0, 0, 0};
   c.kD = {75, 0, 0, 0, 0, 0, 0};

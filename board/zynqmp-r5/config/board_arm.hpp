@@ -32,6 +32,9 @@ inline ntrfc::config::BakedBoard<6> board_arm() {
   c.fma_boost_rate_angular = 0.050000000000000003;
   c.fma_tau_d_s = 0.01;
   c.fma_damping_cap = 10;
+  c.fma_damping_floor_linear = 0;
+  c.fma_damping_floor_angular = 0;
+  c.fma_rate_window_ticks = 1;
   c.tool_xyz_m = {-0.20000000000000001, 0, -0.080000000000000002};
   c.tool_rpy_rad = {0, 0, 3.14159265358979};
   c.payload_mass_kg = 0;

@@ -7,11 +7,13 @@
 // law "shaped" (issue 15, docs/contact-transients.md), per axis of {M}:
 //   e      = s xdot_C - K_F F_M                        the paper law's rate
 //   mu     = 1 + beta |K_F F_M| / (|K_F F_M| + v_0)    contact gain schedule, 1 at F_M = 0
-//   a      = mu K_F tau_d (F_M[k] - F_M[k-1]) / T      force-rate damping
-//   d      = clamp(a, -gamma |xdot_A|, +gamma |xdot_A|) bounded by the measured speed in {M}
+//   a      = mu K_F tau_d (F_M[k] - F_M[k-n]) / (n T)  force-rate damping over a window of n ticks
+//   d      = clamp(a, -cap, +cap),  cap = gamma |xdot_A| + d_0   bounded by the measured speed in
+//                                                      {M}, and by a floor d_0 that lets it act on
+//                                                      a standing arm (the 6-dof corner's defaults)
 //   xdot_M = mu e - d,   xdot_F = s xdot_C - xdot_M    (so xdot_M = s xdot_C - xdot_F holds for both)
-// Both keep the NTRFC's promises: in free motion (F_M = 0 this tick and the last) mu = 1 and
-// d = 0, so xdot_M = s xdot_C exactly; in steady contact (F_M constant) d = 0 and the loop rests
+// Both keep the NTRFC's promises: in free motion (F_M = 0 over the window) mu = 1 and d = 0, so
+// xdot_M = s xdot_C exactly; in steady contact (F_M constant) d = 0 and the loop rests
 // where e = 0, i.e. F_Mss = s xdot_C / K_F (paper Eq. 7-8) whatever the environment. Everything
 // is continuous in the inputs (no mode switch, no contact detection); the inputs are the wrench
 // and the joint rates (through J_M) only.
@@ -25,6 +27,7 @@
 // entry turns FMA off on that axis.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "ntrfc/types.hpp"
@@ -47,13 +50,18 @@ struct NtrfcLawParams {
   Cartesian<Scalar, NCart> boost_rate = Cartesian<Scalar, NCart>::Constant(Scalar(0.01));
   Scalar tau_d_s = Scalar(0);      ///< >= 0: force-rate damping time constant
   Scalar damping_cap = Scalar(0);  ///< gamma >= 0: |d| <= gamma |xdot_A| per axis; 0: no damping
+  /// d_0 >= 0 per axis (m/s, rad/s): added to the cap, so the damping acts on a standing arm too.
+  Cartesian<Scalar, NCart> damping_floor = Cartesian<Scalar, NCart>::Zero();
+  int rate_window_ticks = 1;  ///< n, 1..kMaxRateWindow: the force rate is the difference over n ticks
+  static constexpr int kMaxRateWindow = 32;
 
   /// K_F <= 0 and rate_scale >= 0 on every axis, all finite; the shaped law's parameters in range.
   bool valid() const {
-    if (!all_finite(K_F) || !all_finite(rate_scale) || !all_finite(boost_rate)) return false;
+    if (!all_finite(K_F) || !all_finite(rate_scale) || !all_finite(boost_rate) || !all_finite(damping_floor)) return false;
     for (int i = 0; i < NCart; ++i) {
-      if (K_F(i) > Scalar(0) || rate_scale(i) < Scalar(0) || !(boost_rate(i) > Scalar(0))) return false;
+      if (K_F(i) > Scalar(0) || rate_scale(i) < Scalar(0) || !(boost_rate(i) > Scalar(0)) || damping_floor(i) < Scalar(0)) return false;
     }
+    if (rate_window_ticks < 1 || rate_window_ticks > kMaxRateWindow) return false;
 #ifdef NTRFC_FMA_PAPER_ONLY
     if (law != FmaLaw::kPaper) return false;
 #else
@@ -92,14 +100,20 @@ class NtrfcLaw {
   /// Valid params and dt_s > 0, else false (and nothing changes).
   bool configure(const Params& p, Scalar dt_s) {
     if (!p.valid() || !(dt_s > Scalar(0))) return false;
+#ifdef NTRFC_FMA_PAPER_ONLY
+    if (p.rate_window_ticks != 1) return false;  // no history kept (kWin is 1)
+#endif
     p_ = p;
-    tau_d_ticks_ = p.tau_d_s / dt_s;  // the force rate as a difference per tick: no N/s overflow in Q11.20
+    tau_d_ticks_ = p.tau_d_s / (dt_s * static_cast<Scalar>(p.rate_window_ticks));  // a difference per window: no N/s overflow in Q11.20
+    has_floor_ = false;
+    for (int i = 0; i < NCart; ++i) has_floor_ = has_floor_ || p.damping_floor(i) > Scalar(0);
     reset();
     return true;
   }
   /// Forget the last wrench: the next step has no force rate (after enable or a hold).
   void reset() {
-    F_prev_.setZero();
+    for (auto& f : F_hist_) f.setZero();
+    head_ = 0;
     primed_ = false;
   }
   /// Whether step() reads the measured twist (the controller skips J_M thetadot_A otherwise).
@@ -121,7 +135,10 @@ class NtrfcLaw {
 #else
     if (p_.law != FmaLaw::kShaped) return ntrfc_law(p_, xdot_C, F_M);
     NtrfcRates<Scalar, NCart> r;
-    const bool damp = uses_measured_twist() && primed_;
+    const bool damp = (uses_measured_twist() || has_floor_) && primed_;
+    if (!primed_)
+      for (auto& f : F_hist_) f = F_M;  // no rate on the first tick
+    const CartVec& F_old = F_hist_[static_cast<std::size_t>((head_ + kWin - p_.rate_window_ticks + 1) % kWin)];  // F_M n ticks ago
     for (int i = 0; i < NCart; ++i) {
       const Scalar cmd = p_.rate_scale(i) * xdot_C(i);
       const Scalar fma = p_.K_F(i) * F_M(i);
@@ -129,14 +146,15 @@ class NtrfcLaw {
       const Scalar mu = Scalar(1) + p_.boost * (u / (u + p_.boost_rate(i)));
       Scalar d = Scalar(0);
       if (damp) {
-        const Scalar a = mu * (p_.K_F(i) * (F_M(i) - F_prev_(i))) * tau_d_ticks_;
-        const Scalar cap = p_.damping_cap * magnitude(xdot_A_M(i));
+        const Scalar a = mu * (p_.K_F(i) * (F_M(i) - F_old(i))) * tau_d_ticks_;
+        const Scalar cap = p_.damping_cap * magnitude(xdot_A_M(i)) + p_.damping_floor(i);
         d = a > cap ? cap : (a < -cap ? -cap : a);
       }
       r.xdot_M(i) = mu * (cmd - fma) - d;
       r.xdot_F(i) = cmd - r.xdot_M(i);
     }
-    F_prev_ = F_M;
+    head_ = (head_ + 1) % kWin;
+    F_hist_[static_cast<std::size_t>(head_)] = F_M;
     primed_ = true;
     return r;
 #endif
@@ -147,8 +165,15 @@ class NtrfcLaw {
 
   Params p_{};
   Scalar tau_d_ticks_ = Scalar(0);
-  CartVec F_prev_ = CartVec::Zero();
+#ifdef NTRFC_FMA_PAPER_ONLY
+  static constexpr int kWin = 1;  // the paper law keeps no history
+#else
+  static constexpr int kWin = Params::kMaxRateWindow;
+#endif
+  std::array<CartVec, kWin> F_hist_{};  ///< the last kWin wrenches, F_hist_[head_] the last tick's
+  int head_ = 0;
   bool primed_ = false;
+  bool has_floor_ = false;
 };
 
 }  // namespace ntrfc

@@ -361,6 +361,10 @@ Schema<BoardConfig> make_schema() {
   s.number("fma", "tau_d", &C::fma_tau_d_s, "s", Range::closed(0, 10), "shaped: force-rate damping time constant");
   s.number("fma", "damping_cap", &C::fma_damping_cap, "", Range::closed(0, 1000),
            "shaped: gamma, the damping rate is at most gamma times the measured speed per axis; 0: no damping");
+  s.number("fma", "damping_floor_linear", &C::fma_damping_floor_linear, "m/s", Range::closed(0, 1),
+           "shaped: d_0 on the force axes, added to that bound so the damping acts on a standing arm; 0: none");
+  s.number("fma", "damping_floor_angular", &C::fma_damping_floor_angular, "rad/s", Range::closed(0, 10), "shaped: d_0 on the moment axes");
+  s.integer("fma", "rate_window", &C::fma_rate_window_ticks, 1, 32, "ticks", "shaped: the force rate is the difference over this many ticks");
   s.array("tool", "xyz", &C::tool_xyz_m, "m", Range::closed(-10, 10), "the tool point (origin of {M}) in the flange frame (arms)")
       .default_note = "the arm's";
   s.array("tool", "rpy", &C::tool_rpy_rad, "rad", Range::closed(-10, 10), "the tool frame's roll, pitch, yaw on the flange (arms)")

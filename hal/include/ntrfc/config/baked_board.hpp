@@ -51,7 +51,8 @@ inline int ticks_at(double control_rate_hz, double ms) {
   X(double, lpf_cutoff_hz) X(double, sigma_threshold) X(double, lambda_max) X(double, null_space_gain)       \
   X(double, null_space_zone_rad) X(double, null_space_margin_rad) X(FmaLaw, fma_law) X(double, fma_boost)    \
   X(double, fma_boost_rate_linear) X(double, fma_boost_rate_angular) X(double, fma_tau_d_s)                  \
-  X(double, fma_damping_cap) A(double, tool_xyz_m, 3) A(double, tool_rpy_rad, 3) X(double, payload_mass_kg)  \
+  X(double, fma_damping_cap) X(double, fma_damping_floor_linear) X(double, fma_damping_floor_angular)       \
+  X(int, fma_rate_window_ticks) A(double, tool_xyz_m, 3) A(double, tool_rpy_rad, 3) X(double, payload_mass_kg)  \
   A(double, payload_com_S_m, 3) A(double, kP, kMaxArmJoints) A(double, kD, kMaxArmJoints)                    \
   X(std::uint8_t, ft_base_id) X(int, ft_axis) X(bool, ft_calibration_from_bus)                               \
   A(double, ft_matrix, 36) X(std::uint32_t, ft_counts_per_force) X(std::uint32_t, ft_counts_per_torque)      \

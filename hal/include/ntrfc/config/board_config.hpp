@@ -101,6 +101,9 @@ struct BoardConfig {
   double fma_boost_rate_angular = 0.05;  ///< v_0 on the moment axes, rad/s
   double fma_tau_d_s = 0.01;             ///< force-rate damping
   double fma_damping_cap = 10.0;         ///< gamma
+  double fma_damping_floor_linear = 0;   ///< the damping's cap on a standing arm, force axes, m/s
+  double fma_damping_floor_angular = 0;  ///< ... moment axes, rad/s
+  int fma_rate_window_ticks = 1;         ///< the force rate over this many ticks
   // [tool] the tool point and frame on the flange, and the payload outboard of the sensor (arms)
   std::array<double, 3> tool_xyz_m{kNaN, kNaN, kNaN};    ///< NaN: the arm's
   std::array<double, 3> tool_rpy_rad{kNaN, kNaN, kNaN};  ///< NaN: the arm's

@@ -62,6 +62,8 @@ Params controller_params(const C& c) {
   for (int i = 0; i < kCart; ++i) p.law.boost_rate(i) = static_cast<S>(i < 3 ? c.fma_boost_rate_linear : c.fma_boost_rate_angular);
   p.law.tau_d_s = static_cast<S>(c.fma_tau_d_s);
   p.law.damping_cap = static_cast<S>(c.fma_damping_cap);
+  for (int i = 0; i < kCart; ++i) p.law.damping_floor(i) = static_cast<S>(i < 3 ? c.fma_damping_floor_linear : c.fma_damping_floor_angular);
+  p.law.rate_window_ticks = c.fma_rate_window_ticks;
   for (int i = 0; i < kJoints; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     p.servo.kP(i) = static_cast<S>(c.kP[k]);

@@ -98,14 +98,19 @@ struct Scenario6 {
   double lowpass_hz = 0;
   // [fma] the FMA law (docs/contact-transients.md); the paper's unless the file names another (the
   // shaped law does not yet meet the corner's goals on the arm)
-  // shaped, the arm's measured best (docs/contact-transients.md): the force-rate damping off, as
-  // on the arm it chatters on slip events (tick-to-tick rate steps 1.3 rad/s with the 1P's cap 10)
+  // shaped, the arm's measured best (docs/contact-transients.md): the force-rate damping not bound
+  // by the measured speed (cap 0: on the arm's slip events a speed-bound one-tick rate chatters,
+  // 1.3 rad/s steps with the 1P's cap 10) but by a floor of 0.7 in/s, so it damps a standing arm,
+  // on the force rate over 20 ms
   FmaLaw fma_law = FmaLaw::kPaper;
   double fma_boost = 5.0;
   double fma_boost_rate_m_per_s = 0.03 * 0.0254;  ///< file: boost_rate_in_per_s
   double fma_boost_rate_rad_per_s = 0.05;
-  double fma_tau_d_s = 0.01;
+  double fma_tau_d_s = 0.4;
   double fma_damping_cap = 0.0;
+  double fma_damping_floor_m_per_s = 0.7 * 0.0254;  ///< file: damping_floor_in_per_s
+  double fma_damping_floor_rad_per_s = 0.0;          ///< file: damping_floor_deg_per_s
+  double fma_rate_window_s = 0.02;                   ///< 0: one tick
   double sigma_threshold = 0.04, lambda_max = 0.04;
   // a 7-joint arm: the null-space push away from the joint limits (resolved_rate.hpp; 0: off)
   double null_space_gain = 0, null_space_zone_rad = 0.5, null_space_margin_rad = 0.1;
