@@ -154,7 +154,7 @@ config::BoardConfig board_config_of(const Scenario6& s) {
   c.fma_damping_cap = s.fma_damping_cap;
   c.fma_damping_floor_linear = s.fma_damping_floor_m_per_s;
   c.fma_damping_floor_angular = s.fma_damping_floor_rad_per_s;
-  c.fma_rate_window_ticks = std::max(1, static_cast<int>(std::lround(s.fma_rate_window_s / s.dt_s())));
+  c.fma_rate_window_ticks = s.fma_rate_window_ticks();
   c.sigma_threshold = s.sigma_threshold;
   c.lambda_max = s.lambda_max;
   c.null_space_gain = s.null_space_gain;

@@ -215,6 +215,9 @@ std::string validate_scenario_6dof(const Scenario6& s) {
   if (s.ft_frozen_ms * 1e-3 * s.control_rate_hz > 60000) return "supervisor.ft_frozen_ms: more than 60000 control ticks";
   if (s.ft_stale_ticks < 1 || s.ft_stale_ticks > 60000) return "supervisor.ft_stale_ticks: must be in 1..60000";
   if (s.overruns_in_row < 1 || s.overruns_in_row > 60000) return "supervisor.overruns_in_row: must be in 1..60000";
+  if (s.fma_rate_window_ticks() > NtrfcLawParams<double, 6>::kMaxRateWindow)
+    return "fma.rate_window_s: " + std::to_string(s.fma_rate_window_ticks()) + " control ticks; the law keeps at most " +
+           std::to_string(NtrfcLawParams<double, 6>::kMaxRateWindow);
   if (s.master == MasterKind::kPhantom) {
     for (int i = 0; i < 3; ++i) {
       if (s.angular_rad_per_s[static_cast<size_t>(i)] != 0)

@@ -216,7 +216,7 @@ TEST(R5Composition, TheArmInTheCornerOnOneBusSteadyForcesWithinThreePercent) {
   // within 1% of its norm: the FMA's 0.5 N deadband in {S} and the 0.9 s mean are the difference.
   // In {M0} it is not: the tool turns in contact (1.6 degrees here), and 1% of 145 N is less than
   // what that turn moves between the axes.
-  const Vec3<double> F_wall_M = station.T_B_M().R.transpose() * (station.T_B_M0().R * station.force_M0_N());
+  const Vec3<double> F_wall_M = station.force_M_N();
   const double turned_deg = Eigen::AngleAxisd(station.T_B_M0().R.transpose() * station.T_B_M().R).angle() * 180.0 / M_PI;
   RecordProperty("tool_turned_since_start_deg", std::to_string(turned_deg));
   for (int i = 0; i < 3; ++i) {

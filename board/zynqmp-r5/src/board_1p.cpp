@@ -74,7 +74,7 @@ int main() {
   check(run.running_at > 0 && run.running_at < 200, "bring-up and enable within 200 ms");
 #if NTRFC_R5_EXPECT_HEARTBEAT_LOSS
   // The fault variant: the plant core stopped the drive's heartbeats in contact.
-  ntrfc::r5::check_heartbeat_stop(b, cfg, 0, run, mb, "ntrfc-r5 board");
+  ntrfc::r5::check_heartbeat_stop("ntrfc-r5 board", b, cfg, 0, run, mb);
 #else
   check(b.phase() == Phase::kStopped, b.phase() == Phase::kFault ? b.fault_reason_text() : "a clean stop after the configured duration");
   check(b.running_ticks() == run_ticks, "every running tick of the configured duration");

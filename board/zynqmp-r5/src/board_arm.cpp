@@ -69,7 +69,7 @@ int main() {
   check(run.running_at > 0 && run.running_at < 1000, "bring-up and enable of the six drives within 3 s");
 #if NTRFC_R5_EXPECT_HEARTBEAT_LOSS
   // The fault variant: the plant core stopped one drive's heartbeats with the tool in the corner.
-  ntrfc::r5::check_heartbeat_stop(b, cfg, NTRFC_R5_HEARTBEAT_LOSS_JOINT, run, mb, "ntrfc-r5 arm");
+  ntrfc::r5::check_heartbeat_stop("ntrfc-r5 arm", b, cfg, NTRFC_R5_HEARTBEAT_LOSS_JOINT, run, mb);
 #else
   check(b.phase() == Phase::kStopped, b.phase() == Phase::kFault ? b.fault_reason_text() : "a clean stop after the configured duration");
   check(b.running_ticks() == run_ticks, "every running tick of the configured duration");

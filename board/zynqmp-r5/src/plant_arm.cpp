@@ -57,8 +57,7 @@ int main() {
 
   auto& cut = station.drive_emulator(NTRFC_R5_HEARTBEAT_LOSS_JOINT);
   const ntrfc::r5::PlantRun run = ntrfc::r5::run_plant(station, {&cut, NTRFC_R5_HEARTBEAT_LOSS_S}, core, mb);
-  // The walls' force in the tool frame the arm holds at the end {M} (they push along {M0}'s axes).
-  const ntrfc::Vec3<double> F_wall_M = station.T_B_M().R.transpose() * (station.T_B_M0().R * station.force_M0_N());
+  const ntrfc::Vec3<double> F_wall_M = station.force_M_N();  // in the tool frame the arm holds at the end
   for (int i = 0; i < 3; ++i) {
     mb.wall_force_uN[i] = static_cast<std::int32_t>(std::lround(1e6 * F_wall_M(i)));
     mb.commanded_um_s[i] = static_cast<std::int32_t>(std::lround(1e6 * physics.v_mps[static_cast<std::size_t>(i)]));

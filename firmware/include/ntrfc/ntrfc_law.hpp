@@ -112,9 +112,8 @@ class NtrfcLaw {
   }
   /// Forget the last wrench: the next step has no force rate (after enable or a hold).
   void reset() {
-    for (auto& f : F_hist_) f.setZero();
     head_ = 0;
-    primed_ = false;
+    primed_ = false;  // the next step fills the window with its wrench
   }
   /// Whether step() reads the measured twist (the controller skips J_M thetadot_A otherwise).
   bool uses_measured_twist() const {

@@ -82,6 +82,8 @@ class KinematicArmStation {
   double t_s() const { return started_ ? static_cast<double>(syncs_seen_ - start_sync_) * board_.period_s() : 0.0; }
   /// The walls' force on the tool in {M0} (N), the last period.
   const Vec3<double>& force_M0_N() const { return F_M0_; }
+  /// The same force in the tool frame the arm holds now {M} (the frame the board's F_M is in).
+  Vec3<double> force_M_N() const { return kin_.T_B_M().R.transpose() * (T_B_M0_.R * F_M0_); }
   /// The tool frame at the start {M0} and now {M}, in the base frame.
   const Transform<double>& T_B_M0() const { return T_B_M0_; }
   const Transform<double>& T_B_M() const { return kin_.T_B_M(); }

@@ -12,7 +12,9 @@
 
 #include "ntrfc/ntrfc_law.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -156,6 +158,8 @@ struct Scenario6 {
   int overruns_in_row = 3;
 
   double dt_s() const { return 1.0 / control_rate_hz; }
+  /// fma.rate_window_s in control ticks (at least one).
+  int fma_rate_window_ticks() const { return std::max(1, static_cast<int>(std::lround(fma_rate_window_s / dt_s()))); }
   /// The arm's moving joints: 6, or 7.
   int joint_count() const { return arm_description().dof; }
   /// The arm: one of the registry's 6-dof arms, or the one loaded from arm.urdf.

@@ -80,7 +80,7 @@ void print_run(const char* who, const DeadlineLoop& loop, const Board& b, const 
 /// timeout, against the tick the supervisor stopped the arm and sent the quick stop), and the drive
 /// took the quick stop.
 template <class Board, class Config>
-void check_heartbeat_stop(const Board& b, const Config& cfg, int joint, const BoardRun& r, const volatile Mailbox& mb, const char* who) {
+void check_heartbeat_stop(const char* who, const Board& b, const Config& cfg, int joint, const BoardRun& r, const volatile Mailbox& mb) {
   Line().s(who).s(": stopped on \"").s(b.fault_reason_text()).s("\" after ").u(b.running_ticks()).s(" running ticks; the drive took the quick stop ")
       .i(mb.quick_stop_after_expiry_us).s(" us after the heartbeat timeout expired").out();
   check(b.phase() == board::BoardPhase::kFault, "the board is in fault");
