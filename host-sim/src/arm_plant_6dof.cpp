@@ -214,7 +214,10 @@ std::string lab_mjcf(const Scenario6& s) {
   x.precision(12);
   x << "<mujoco model='ntrfc_lab_" << arm.name << "'>\n"
     << "  <compiler angle='radian' inertiafromgeom='auto'/>\n"
-    << "  <option timestep='" << num(s.physics_step_s) << "' gravity='0 0 -9.80665' integrator='Euler' noslip_iterations='5'/>\n"
+    << "  <option timestep='" << num(s.physics_step_s) << "' gravity='0 0 -9.80665' integrator='Euler' "
+    << (s.friction_model == ContactFriction6::kElliptic ? "cone='elliptic' impratio='" + num(s.friction_impratio) + "'"
+                                                         : std::string("noslip_iterations='5'"))
+    << "/>\n"
     << "  <default><geom contype='0' conaffinity='0' condim='3'/></default>\n"
     << "  <worldbody>\n";
   // The arm: one body per joint, each placed by its joint's origin (the URDF-like form the

@@ -136,6 +136,9 @@ config::Schema<Scenario6> make_schema() {
   s.number("environment", "contact_timeconst_s", &S::contact_timeconst_s, "s", pos, "MuJoCo solref: contact stiffness as a time constant");
   s.number("environment", "contact_dampratio", &S::contact_dampratio, "", pos, "MuJoCo solref damping ratio");
   s.number("environment", "friction", &S::friction, "", nonneg, "sliding friction coefficient");
+  s.choice("environment", "friction_model", &S::friction_model, {"noslip", "elliptic"},
+           "noslip: pyramidal cones and MuJoCo's noslip post-processor; elliptic: elliptic cones, no post-processor");
+  s.number("environment", "friction_impratio", &S::friction_impratio, "", Range::closed(1, 1000), "elliptic: MuJoCo impratio, the friction's impedance over the normal's");
   s.list("environment", "hole_clearance_m", &S::hole_clearance_m, 8, "m", pos, "hole: diametral clearance of each hole of the board");
   s.integer("environment", "hole_index", &S::hole_index, 0, 2147483647, "", "hole: the hole the peg is flown into");
   s.number("environment", "hole_depth_m", &S::hole_depth_m, "m", pos, "hole: depth");

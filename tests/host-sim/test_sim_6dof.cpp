@@ -1,5 +1,6 @@
 // The 6-dof laboratory on MuJoCo: the generated model against the firmware's kinematics, the
 // sensor against the payload model, and the paper's section-4 runs (issue 4).
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -129,23 +130,98 @@ TEST(Sim6Paper, ZOnlySteadyForce) {
   EXPECT_LT(std::abs(r.F_ss_N[1]), 1.0);
 }
 
-// The shaped FMA law (issue 15, docs/contact-transients.md) on the arm: the steady forces stay
-// v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N under the paper law -> the
-// shaped one), and the corner's transient does not chatter (the tick-to-tick joint-rate change
-// stays within 3x the paper law's; with the 1P's force-rate damping it was 20x). With the 6-dof
-// defaults' force-rate damping on a standing arm (floor 0.5 in/s, a 20 ms window, tau_d 0.6 s) the
-// corner's peak force is within 10% of the steady one (2%; the paper law's 23%, the shaped law
-// without the floor 10.5%) and Z's stick-slip F_pp less than half the paper law's (7.2 N vs 33.7 N).
+// Per force axis from its own contact (the tool within 0.05 mm of its board's gap), as
+// tools/plot_6dof.py's axis_metrics: the time until F_M stays within +-5% of v/K_F, the
+// overshoot, and the wiggle of the last 4 s (+-(max - min)/2 of the mean).
+namespace {
+
+struct AxisTransient {
+  bool contacted = false;
+  double settle_s = 0, overshoot_pct = 0, wiggle_pct = 0;
+};
+
+AxisTransient axis_transient(const Trace6& t, const Summary6& r, const Scenario6& s, int axis) {
+  const size_t a = static_cast<size_t>(axis);
+  const size_t n = t.t_s.size();
+  AxisTransient m;
+  size_t i0 = n;
+  for (size_t k = 0; k < n && i0 == n; ++k) {
+    if (std::abs(t.x_T0[k][a]) >= s.corner_gap_m[a] - 5e-5) i0 = k;
+  }
+  if (i0 == n || r.F_theory_N[a] == 0) return m;
+  m.contacted = true;
+  size_t last = i0;
+  double peak = 0, lo = 1e300, hi = -1e300, sum = 0;
+  int tail = 0;
+  for (size_t k = i0; k < n; ++k) {
+    const double ratio = t.F_M[k][a] / r.F_theory_N[a];
+    if (std::abs(ratio - 1) > 0.05) last = k;
+    peak = std::max(peak, ratio - 1);
+    if (t.t_s[k] > t.t_s[n - 1] - 4) {
+      lo = std::min(lo, t.F_M[k][a]);
+      hi = std::max(hi, t.F_M[k][a]);
+      sum += t.F_M[k][a];
+      ++tail;
+    }
+  }
+  m.settle_s = t.t_s[last] - t.t_s[i0];
+  m.overshoot_pct = 100 * peak;
+  m.wiggle_pct = 100 * (hi - lo) / 2 / std::abs(sum / tail);
+  return m;
+}
+
+}  // namespace
+
+// The shaped FMA law (issue 15, docs/contact-transients.md) on the arm, on the lab's MuJoCo
+// in-model friction (elliptic cones, the default): the corner meets the issue's goal on every axis (within
+// +-5% of v/K_F 2 s after its own contact, overshoot <= 15%, wiggle <= +-5%; measured 1.05 / 0.57
+// / 0.50 s, 0.4 / 3.5 / 3.2%, +-0.3 / 0.2 / 1.4%), where the paper law overshoots Y by 45%; the
+// z-only run settles too. The steady forces stay v/K_F and the transient does not chatter (the
+// tick-to-tick joint-rate change within 3x the paper law's; with the 1P's damping it was 20x).
+TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
+#ifdef NTRFC_SANITIZE
+  GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";
+#endif
+  const std::string lab = "environment.friction_model=\"elliptic\"";
+  for (const char* file : {"6dof_corner.toml", "6dof_z.toml"}) {
+    const Scenario6 paper = load(file, {lab});
+    const Scenario6 shaped = load(file, {lab, "fma.law=shaped"});
+    Trace6 tp, ts;
+    const Summary6 rp = run_6dof(paper, &tp);
+    const Summary6 rs = run_6dof(shaped, &ts);
+    expect_steady_forces(rs, 1.0, file);
+    EXPECT_LT(rs.max_rate_step_rad_s, 3 * rp.max_rate_step_rad_s) << file;
+    double paper_worst_overshoot = 0;
+    for (int i = 0; i < 3; ++i) {
+      const AxisTransient m = axis_transient(ts, rs, shaped, i);
+      const AxisTransient mp = axis_transient(tp, rp, paper, i);
+      if (rs.F_theory_N[static_cast<size_t>(i)] == 0) continue;
+      ASSERT_TRUE(m.contacted && mp.contacted) << file << " axis " << "XYZ"[i];
+      EXPECT_LE(m.settle_s, 2.0) << file << " axis " << "XYZ"[i];
+      EXPECT_LE(m.overshoot_pct, 15.0) << file << " axis " << "XYZ"[i];
+      EXPECT_LE(m.wiggle_pct, 5.0) << file << " axis " << "XYZ"[i];
+      paper_worst_overshoot = std::max(paper_worst_overshoot, mp.overshoot_pct);
+    }
+    EXPECT_GT(paper_worst_overshoot, 15.0) << file << ": the paper law's overshoot, for contrast";
+  }
+}
+
+// The same law on the lab before issue 15 (pyramidal cones and MuJoCo's noslip post-processor,
+// whose one-sample impulses in the sensed wrench keep Y and Z outside +-5%, docs/contact-transients.md):
+// the steady forces stay v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N), the
+// corner's peak force is within 10% of the steady one (4%; the paper law's 23%) and Z's F_pp
+// less than half the paper law's (14.8 N vs 33.7 N).
 TEST(Sim6Paper, ShapedLawOnTheArm) {
 #ifdef NTRFC_SANITIZE
   GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";
 #endif
-  const Summary6 z_paper = run_6dof(load("6dof_z.toml"));
-  const Summary6 z = run_6dof(load("6dof_z.toml", {"fma.law=shaped"}));
+  const std::string lab = "environment.friction_model=\"noslip\"";
+  const Summary6 z_paper = run_6dof(load("6dof_z.toml", {lab}));
+  const Summary6 z = run_6dof(load("6dof_z.toml", {lab, "fma.law=shaped"}));
   expect_steady_forces(z, 1.0, "z only, shaped");
   EXPECT_LT(z.F_pp_N[2], 0.25 * z_paper.F_pp_N[2]);
-  const Summary6 c_paper = run_6dof(load("6dof_corner.toml"));
-  const Summary6 c = run_6dof(load("6dof_corner.toml", {"fma.law=shaped"}));
+  const Summary6 c_paper = run_6dof(load("6dof_corner.toml", {lab}));
+  const Summary6 c = run_6dof(load("6dof_corner.toml", {lab, "fma.law=shaped"}));
   expect_steady_forces(c, 3.0, "corner, shaped");
   EXPECT_LT(c.max_rate_step_rad_s, 3 * c_paper.max_rate_step_rad_s);
   EXPECT_LT(c.F_pp_N[2], 0.5 * c_paper.F_pp_N[2]);  // Z's stick-slip: smaller, not gone (README)

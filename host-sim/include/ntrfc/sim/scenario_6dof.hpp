@@ -41,6 +41,8 @@ inline Arr3 nan3() {
 enum class ServoMode { kCsp, kTorque };
 enum class MasterKind { kScripted, kPhantom };
 enum class Environment6 { kNone, kCorner, kHole };
+/// How MuJoCo resolves the contacts' friction (docs/contact-transients.md, "The lab's friction").
+enum class ContactFriction6 { kNoslip, kElliptic };
 
 struct Scenario6 {
   std::string source;
@@ -105,10 +107,10 @@ struct Scenario6 {
   // 1.3 rad/s steps with the 1P's cap 10) but by a floor of 0.7 in/s, so it damps a standing arm,
   // on the force rate over 20 ms
   FmaLaw fma_law = FmaLaw::kPaper;
-  double fma_boost = 5.0;
+  double fma_boost = 2.0;
   double fma_boost_rate_m_per_s = 0.03 * 0.0254;  ///< file: boost_rate_in_per_s
   double fma_boost_rate_rad_per_s = 0.05;
-  double fma_tau_d_s = 0.4;
+  double fma_tau_d_s = 0.2;
   double fma_damping_cap = 0.0;
   double fma_damping_floor_m_per_s = 0.7 * 0.0254;  ///< file: damping_floor_in_per_s
   double fma_damping_floor_rad_per_s = 0.0;          ///< file: damping_floor_deg_per_s
@@ -139,6 +141,11 @@ struct Scenario6 {
   double contact_timeconst_s = 0.002;  ///< MuJoCo solref: contact stiffness as a time constant
   double contact_dampratio = 1.0;
   double friction = 0.3;
+  /// elliptic: elliptic cones, the friction's impedance impratio times the normal's, no
+  /// post-processor; noslip: pyramidal cones and MuJoCo's noslip post-processor (5 iterations),
+  /// the lab before issue 15, whose one-sample impulses in the sensed wrench are not the contact's
+  ContactFriction6 friction_model = ContactFriction6::kElliptic;
+  double friction_impratio = 10;  ///< elliptic: MuJoCo impratio (frictional-to-normal impedance)
   std::vector<double> hole_clearance_m;  ///< hole: diametral clearance of each hole of the board
   int hole_index = 0;                 ///< the hole the peg is flown into
   double hole_depth_m = 0.03;
