@@ -100,13 +100,14 @@ struct Scenario6 {
   Arr3 K_F_ang_rad_per_Nms{};
   double deadband_N = 0, deadband_Nm = 0;
   double lowpass_hz = 0;
-  // [fma] the FMA law (docs/contact-transients.md); the paper's unless the file names another (the
-  // shaped law does not yet meet the corner's goals on the arm)
-  // shaped, the arm's measured best (docs/contact-transients.md): the force-rate damping not bound
-  // by the measured speed (cap 0: on the arm's slip events a speed-bound one-tick rate chatters,
-  // 1.3 rad/s steps with the 1P's cap 10) but by a floor of 0.7 in/s, so it damps a standing arm,
-  // on the force rate over 20 ms
-  FmaLaw fma_law = FmaLaw::kPaper;
+  // [fma] the FMA law (docs/contact-transients.md): the shaped law unless the file names another
+  // (the shipped scenarios name the paper's, which they reproduce): on the corner it meets issue
+  // 15's goal on every axis and on eight variants, where the paper law overshoots by 21-45%.
+  // Its arm defaults, the measured best: beta 2 and the force-rate damping (tau_d 0.2 s, over
+  // 20 ms) not bound by the measured speed (cap 0: on the arm's slip events a speed-bound
+  // one-tick rate chatters, 1.3 rad/s steps with the 1P's cap 10) but by a floor of 0.7 in/s,
+  // so it damps a standing arm
+  FmaLaw fma_law = FmaLaw::kShaped;
   double fma_boost = 2.0;
   double fma_boost_rate_m_per_s = 0.03 * 0.0254;  ///< file: boost_rate_in_per_s
   double fma_boost_rate_rad_per_s = 0.05;
