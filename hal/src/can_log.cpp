@@ -18,7 +18,8 @@ int hex_value(char c) {
 }
 
 std::uint32_t get32(const std::uint8_t* p, bool swap) {
-  const std::uint32_t le = p[0] | (p[1] << 8) | (p[2] << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+  const std::uint32_t le = static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+                          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
   return swap ? __builtin_bswap32(le) : le;
 }
 
@@ -220,7 +221,8 @@ bool read_pcap(const std::string& path, std::vector<CanFrame>& frames, std::stri
       return false;
     }
     CanFrame f;
-    f.id = (static_cast<std::uint32_t>(rec[0]) << 24) | (rec[1] << 16) | (rec[2] << 8) | rec[3];
+    f.id = (static_cast<std::uint32_t>(rec[0]) << 24) | (static_cast<std::uint32_t>(rec[1]) << 16) |
+           (static_cast<std::uint32_t>(rec[2]) << 8) | rec[3];
     f.len = rec[4] > 8 ? 8 : rec[4];
     for (std::uint32_t i = 0; i < f.len && 8 + i < incl; ++i) f.data[i] = rec[8 + i];
     f.timestamp_ns = static_cast<std::uint64_t>(sec) * 1000000000ull + frac * (nanos ? 1ull : 1000ull);

@@ -23,6 +23,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "ntrfc/hal/can/bus.hpp"
@@ -73,7 +74,7 @@ inline bool decode3(const CanFrame& f, double lsb, double v[3], std::uint8_t& se
   if (f.len != 8 || f.extended() || f.rtr() || f.error()) return false;
   const std::uint8_t idb = static_cast<std::uint8_t>(f.identifier());
   if (crc8(f.data.data(), 7, crc8(&idb, 1)) != f.data[7]) return false;
-  for (int i = 0; i < 3; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     const std::uint16_t u = static_cast<std::uint16_t>(f.data[2 * i] | (f.data[2 * i + 1] << 8));
     v[i] = static_cast<std::int16_t>(u) * lsb;
   }

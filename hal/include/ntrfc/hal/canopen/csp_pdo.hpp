@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "ntrfc/hal/can/bus.hpp"
@@ -28,7 +29,7 @@ inline constexpr int kCspConfigWrites = 18;
 inline int csp_config_writes(std::uint8_t node, std::uint16_t heartbeat_producer_ms, std::uint8_t period_ms,
                              std::array<SdoWrite, kCspConfigWrites>& w) {
   const std::uint32_t n8 = node;
-  int n = 0;
+  std::size_t n = 0;
   w[n++] = {0x1017, 0, heartbeat_producer_ms, 2};          // heartbeat producer time
   w[n++] = {0x6060, 0, 8, 1};                              // modes of operation: CSP
   w[n++] = {0x60C2, 1, period_ms, 1};                      // interpolation period value
@@ -47,14 +48,14 @@ inline int csp_config_writes(std::uint8_t node, std::uint16_t heartbeat_producer
   w[n++] = {0x1A00, 0, 2, 1};
   w[n++] = {0x1800, 2, 1, 1};                              // transmission type 1: every SYNC
   w[n++] = {0x1800, 1, 0x00000180u + n8, 4};               // TPDO1 on
-  return n;
+  return static_cast<int>(n);
 }
 
 /// One period's cyclic frames: each drive's RPDO1 (controlword, target), then SYNC (the first
 /// `count` drives of the arrays).
-template <int N>
-void send_cyclic(CanBus& bus, const std::array<std::uint8_t, N>& nodes, const std::array<std::uint16_t, N>& controlwords,
-                 const std::array<std::int32_t, N>& targets, int count = N) {
+template <int N, std::size_t kN = static_cast<std::size_t>(N)>
+void send_cyclic(CanBus& bus, const std::array<std::uint8_t, kN>& nodes, const std::array<std::uint16_t, kN>& controlwords,
+                 const std::array<std::int32_t, kN>& targets, int count = N) {
   for (int i = 0; i < count && i < N; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     bus.send(cia301::rpdo1_csp(nodes[k], controlwords[k], targets[k]));
