@@ -173,10 +173,10 @@ AxisTransient axis_transient(const Trace6& t, const Summary6& r, const Scenario6
 }  // namespace
 
 // The shaped FMA law (issue 15, docs/contact-transients.md) on the arm, on the lab's MuJoCo
-// in-model friction (elliptic cones, the default): the corner meets the issue's goal on every axis (within
-// +-5% of v/K_F 2 s after its own contact, overshoot <= 15%, wiggle <= +-5%; measured 1.05 / 0.57
-// / 0.50 s, 0.4 / 3.5 / 3.2%, +-0.3 / 0.2 / 1.4%), where the paper law overshoots Y by 45%; the
-// z-only run settles too. The steady forces stay v/K_F and the transient does not chatter (the
+// in-model friction (elliptic cones, the default): the corner meets the issue's goal on every
+// axis (within +-5% of v/K_F 2 s after its own contact, overshoot <= 15%, wiggle <= +-5%;
+// measured 1.05 / 0.57 / 0.50 s, 0.4 / 3.5 / 3.2%, +-0.3 / 0.2 / 1.4%), where the paper law
+// overshoots Y by 45%; the z-only run settles too. The steady forces stay v/K_F and the transient does not chatter (the
 // tick-to-tick joint-rate change within 3x the paper law's; with the 1P's damping it was 20x).
 TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
 #ifdef NTRFC_SANITIZE
@@ -207,8 +207,8 @@ TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
 }
 
 // The same law on the lab before issue 15 (pyramidal cones and MuJoCo's noslip post-processor,
-// whose one-sample impulses in the sensed wrench keep Y and Z outside +-5%, docs/contact-transients.md):
-// the steady forces stay v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N), the
+// whose one-sample impulses in the sensed wrench keep Y and Z outside +-5%,
+// docs/contact-transients.md): the steady forces stay v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N), the
 // corner's peak force is within 10% of the steady one (4%; the paper law's 23%) and Z's F_pp
 // less than half the paper law's (14.8 N vs 33.7 N).
 TEST(Sim6Paper, ShapedLawOnTheArm) {
