@@ -176,8 +176,9 @@ AxisTransient axis_transient(const Trace6& t, const Summary6& r, const Scenario6
 // in-model friction (elliptic cones, the default): the corner meets the issue's goal on every
 // axis (within +-5% of v/K_F 2 s after its own contact, overshoot <= 15%, wiggle <= +-5%;
 // measured 1.05 / 0.57 / 0.50 s, 0.4 / 3.5 / 3.2%, +-0.3 / 0.2 / 1.4%), where the paper law
-// overshoots Y by 45%; the z-only run settles too. The steady forces stay v/K_F and the transient does not chatter (the
-// tick-to-tick joint-rate change within 3x the paper law's; with the 1P's damping it was 20x).
+// overshoots Y by 45%; the z-only run settles too. The steady forces stay v/K_F and the
+// transient does not chatter (the tick-to-tick joint-rate change within 3x the paper law's; with
+// the 1P's damping it was 20x).
 TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
 #ifdef NTRFC_SANITIZE
   GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";
@@ -193,9 +194,9 @@ TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
     EXPECT_LT(rs.max_rate_step_rad_s, 3 * rp.max_rate_step_rad_s) << file;
     double paper_worst_overshoot = 0;
     for (int i = 0; i < 3; ++i) {
+      if (rs.F_theory_N[static_cast<size_t>(i)] == 0) continue;  // an axis with no contact asked
       const AxisTransient m = axis_transient(ts, rs, shaped, i);
       const AxisTransient mp = axis_transient(tp, rp, paper, i);
-      if (rs.F_theory_N[static_cast<size_t>(i)] == 0) continue;
       ASSERT_TRUE(m.contacted && mp.contacted) << file << " axis " << "XYZ"[i];
       EXPECT_LE(m.settle_s, 2.0) << file << " axis " << "XYZ"[i];
       EXPECT_LE(m.overshoot_pct, 15.0) << file << " axis " << "XYZ"[i];
@@ -208,9 +209,9 @@ TEST(Sim6Paper, ShapedLawMeetsTheCornerGoalOnTheEllipticLab) {
 
 // The same law on the lab before issue 15 (pyramidal cones and MuJoCo's noslip post-processor,
 // whose one-sample impulses in the sensed wrench keep Y and Z outside +-5%,
-// docs/contact-transients.md): the steady forces stay v/K_F, the z-only run's steady wiggle falls (F_pp 11.4 N -> 0.5 N), the
-// corner's peak force is within 10% of the steady one (4%; the paper law's 23%) and Z's F_pp
-// less than half the paper law's (14.8 N vs 33.7 N).
+// docs/contact-transients.md): the steady forces stay v/K_F, the z-only run's steady wiggle
+// falls (F_pp 11.4 N -> 0.5 N), the corner's peak force is within 10% of the steady one (4%; the
+// paper law's 23%) and Z's F_pp less than half the paper law's (14.8 N vs 33.7 N).
 TEST(Sim6Paper, ShapedLawOnTheArm) {
 #ifdef NTRFC_SANITIZE
   GTEST_SKIP() << "figures, not memory: the plain build runs it (the sanitizer build runs the same law in the other runs' code)";

@@ -95,8 +95,7 @@ struct BoardConfig {
   double null_space_margin_rad = 0.1;  ///< ... and is full this far from it
   // [fma] the FMA law (firmware/include/ntrfc/ntrfc_law.hpp, docs/contact-transients.md). The
   // paper's by default on the boards: the shaped parameters below are the 1P's, and an arm flies
-  // the shaped law with the arm's (host-sim's 6-dof defaults: boost 2, tau_d 0.2 s, cap 0, floor
-  // 0.7 in/s, a 20-tick window), named in its [fma].
+  // the shaped law with the arm's (host-sim's Scenario6 defaults), named in its [fma].
   FmaLaw fma_law = FmaLaw::kPaper;
   double fma_boost = 2.0;                ///< beta
   double fma_boost_rate_linear = 0.01;   ///< v_0 on the force axes, m/s

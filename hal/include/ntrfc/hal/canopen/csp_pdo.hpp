@@ -53,9 +53,10 @@ inline int csp_config_writes(std::uint8_t node, std::uint16_t heartbeat_producer
 
 /// One period's cyclic frames: each drive's RPDO1 (controlword, target), then SYNC (the first
 /// `count` drives of the arrays).
-template <int N, std::size_t kN = static_cast<std::size_t>(N)>
-void send_cyclic(CanBus& bus, const std::array<std::uint8_t, kN>& nodes, const std::array<std::uint16_t, kN>& controlwords,
-                 const std::array<std::int32_t, kN>& targets, int count = N) {
+template <int N>
+void send_cyclic(CanBus& bus, const std::array<std::uint8_t, static_cast<std::size_t>(N)>& nodes,
+                 const std::array<std::uint16_t, static_cast<std::size_t>(N)>& controlwords,
+                 const std::array<std::int32_t, static_cast<std::size_t>(N)>& targets, int count = N) {
   for (int i = 0; i < count && i < N; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     bus.send(cia301::rpdo1_csp(nodes[k], controlwords[k], targets[k]));
